@@ -1,0 +1,25 @@
+include(GoogleTest)
+# silosense_test(NAME SOURCES ... LIBS ... LABEL unit|verification|regression|long)
+# One GoogleTest executable; each TEST() becomes a ctest case carrying the label.
+function(silosense_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    message(FATAL_ERROR "silosense_test(${name}): LABEL is required")
+  endif()
+  if(T_LABEL STREQUAL "long" AND NOT SILOSENSE_LONG_TESTS)
+    return()
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    SILOSENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SILOSENSE_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    SILOSENSE_PYTHON="${SILOSENSE_DEBIAN_PYTHON}")
+  silosense_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+                       DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+endfunction()

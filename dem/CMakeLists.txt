@@ -1,0 +1,1 @@
+# dem module: see dem/src

@@ -1,0 +1,1 @@
+# optimize module: see optimize/src

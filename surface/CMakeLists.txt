@@ -1,0 +1,1 @@
+# surface module: see surface/src
