@@ -1,0 +1,177 @@
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "h5_util.h"
+#include "silosense/io/errors.h"
+#include "silosense/io/snapshot_file.h"
+#include "silosense/io/version.h"
+#include "xdmf_writer.h"
+
+namespace silosense::io {
+
+namespace {
+// History columns, in file order. Integer columns are stored as int64.
+struct HistoryColumns {
+  std::vector<double> time_s, mass_inside_kg, kinetic_energy_j, mechanical_ratio,
+      max_overlap_ratio;
+  std::vector<std::int64_t> step, particles_inside, contacts;
+  void clear() { *this = HistoryColumns{}; }
+  std::size_t size() const { return time_s.size(); }
+};
+
+void write_silo(hid_t file, const SiloGeometry& silo) {
+  auto g = h5::create_group(file, "silo");
+  h5::write_attr(g.get(), "radius_m", silo.radius_m);
+  h5::write_attr(g.get(), "height_m", silo.height_m);
+  h5::write_attr(g.get(), "floor_z_m", silo.floor_z_m);
+  auto gates = h5::create_group(g.get(), "gates");
+  for (std::size_t i = 0; i < silo.gates.size(); ++i) {
+    const Gate& gate = silo.gates[i];
+    auto gg = h5::create_group(gates.get(), fmt::format("{:03d}", i));
+    h5::write_attr(gg.get(), "name", gate.name);
+    h5::write_attr(gg.get(), "shape", gate.shape);
+    h5::write_attr(gg.get(), "center_x_m", gate.center_x_m);
+    h5::write_attr(gg.get(), "center_y_m", gate.center_y_m);
+    h5::write_attr(gg.get(), "size_x_m", gate.size_x_m);
+    h5::write_attr(gg.get(), "size_y_m", gate.size_y_m);
+    h5::write_attr(gg.get(), "radius_m", gate.radius_m);
+    h5::write_attr(gg.get(), "open_time_s", gate.open_time_s);
+  }
+}
+
+void write_materials(hid_t file, const std::vector<MaterialRecord>& materials) {
+  auto g = h5::create_group(file, "material");
+  for (const auto& m : materials) {
+    auto mg = h5::create_group(g.get(), m.name);
+    for (const auto& [key, value] : m.properties) h5::write_attr(mg.get(), key, value);
+  }
+}
+
+void create_history(hid_t file) {
+  auto g = h5::create_group(file, "history");
+  for (const char* name : {"time_s", "mass_inside_kg", "kinetic_energy_j", "mechanical_ratio",
+                           "max_overlap_ratio"})
+    h5::create_series(g.get(), name, H5T_IEEE_F64LE);
+  for (const char* name : {"step", "particles_inside", "contacts"})
+    h5::create_series(g.get(), name, H5T_STD_I64LE);
+}
+}  // namespace
+
+struct SnapshotWriter::Impl {
+  std::string path;
+  h5::Handle file;
+  HistoryColumns pending;
+  std::vector<XdmfFrame> xdmf_frames;
+};
+
+SnapshotWriter::SnapshotWriter(const std::string& path, const RunInfo& info, Mode mode)
+    : impl_(std::make_unique<Impl>()) {
+  h5::silence_errors();
+  impl_->path = path;
+  if (mode == Mode::kAppend) {
+    impl_->file = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    if (!impl_->file.valid())
+      throw RuntimeFailure(fmt::format("{}: cannot reopen the run file to continue it", path));
+    SnapshotReader existing(path);
+    for (const auto& m : existing.frames())
+      impl_->xdmf_frames.push_back({m.name, m.time_s, m.particle_count});
+    return;
+  }
+  impl_->file = h5::Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  if (!impl_->file.valid())
+    throw RuntimeFailure(fmt::format(
+        "{}: cannot create the snapshot file; check that the folder exists and is writable",
+        path));
+  const hid_t f = impl_->file.get();
+  h5::write_attr(f, "format", std::string(kSnapshotFormat));
+  h5::write_attr(f, "version", static_cast<std::int64_t>(kSnapshotVersion));
+  h5::write_attr(f, "scenario_name", info.scenario_name);
+  h5::write_attr(f, "scenario", info.scenario_text);
+  h5::write_attr(f, "tool_version", info.tool_version.empty() ? version_string()
+                                                               : info.tool_version);
+  if (info.silo) write_silo(f, *info.silo);
+  write_materials(f, info.materials);
+  create_history(f);
+  h5::create_group(f, "frames");
+  flush();
+}
+
+SnapshotWriter::~SnapshotWriter() {
+  try {
+    flush();
+  } catch (...) {
+    // A destructor must not throw; the last flush() error was already reported to the caller.
+  }
+}
+
+void SnapshotWriter::append_history(const HistorySample& s) {
+  auto& p = impl_->pending;
+  p.time_s.push_back(s.time_s);
+  p.step.push_back(s.step);
+  p.mass_inside_kg.push_back(s.mass_inside_kg);
+  p.particles_inside.push_back(s.particles_inside);
+  p.kinetic_energy_j.push_back(s.kinetic_energy_j);
+  p.mechanical_ratio.push_back(s.mechanical_ratio);
+  p.max_overlap_ratio.push_back(s.max_overlap_ratio);
+  p.contacts.push_back(s.contacts);
+}
+
+void SnapshotWriter::flush() {
+  if (!impl_->file.valid()) return;
+  auto& p = impl_->pending;
+  if (p.size() > 0) {
+    auto g = h5::open_group(impl_->file.get(), "history");
+    const auto n = p.size();
+    h5::append_series(g.get(), "time_s", H5T_NATIVE_DOUBLE, p.time_s.data(), n);
+    h5::append_series(g.get(), "step", H5T_NATIVE_INT64, p.step.data(), n);
+    h5::append_series(g.get(), "mass_inside_kg", H5T_NATIVE_DOUBLE, p.mass_inside_kg.data(), n);
+    h5::append_series(g.get(), "particles_inside", H5T_NATIVE_INT64, p.particles_inside.data(),
+                      n);
+    h5::append_series(g.get(), "kinetic_energy_j", H5T_NATIVE_DOUBLE, p.kinetic_energy_j.data(),
+                      n);
+    h5::append_series(g.get(), "mechanical_ratio", H5T_NATIVE_DOUBLE, p.mechanical_ratio.data(),
+                      n);
+    h5::append_series(g.get(), "max_overlap_ratio", H5T_NATIVE_DOUBLE,
+                      p.max_overlap_ratio.data(), n);
+    h5::append_series(g.get(), "contacts", H5T_NATIVE_INT64, p.contacts.data(), n);
+    p.clear();
+  }
+  if (H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL) < 0)
+    throw RuntimeFailure(impl_->path + ": flushing the snapshot file failed (disk full?)");
+}
+
+void SnapshotWriter::write_frame(const Frame& frame) {
+  const std::size_t n = frame.size();
+  if (frame.position.size() != n || frame.radius.size() != n || frame.velocity.size() != n ||
+      frame.angular_velocity.size() != n)
+    throw RuntimeFailure("internal: frame arrays of unequal length");
+  auto frames = h5::open_group(impl_->file.get(), "frames");
+  const std::string name = fmt::format("{:06d}", impl_->xdmf_frames.size());
+  auto g = h5::create_group(frames.get(), name);
+  h5::write_attr(g.get(), "time_s", frame.time_s);
+  h5::write_attr(g.get(), "step", frame.step);
+  h5::write_attr(g.get(), "discharged_mass_kg", frame.discharged_mass_kg);
+  h5::write_ints(g.get(), "id", frame.id.data(), n);
+  h5::write_doubles(g.get(), "position", frame.position.data()->data(), n, 3);
+  h5::write_doubles(g.get(), "radius", frame.radius.data(), n, 0);
+  h5::write_doubles(g.get(), "velocity", frame.velocity.data()->data(), n, 3);
+  h5::write_doubles(g.get(), "angular_velocity", frame.angular_velocity.data()->data(), n, 3);
+  g.reset();
+  frames.reset();
+  flush();
+  impl_->xdmf_frames.push_back({name, frame.time_s, n});
+  write_xdmf(xdmf_path_for(impl_->path), impl_->path, impl_->xdmf_frames);
+}
+
+std::size_t SnapshotWriter::frame_count() const { return impl_->xdmf_frames.size(); }
+const std::string& SnapshotWriter::path() const { return impl_->path; }
+
+std::string xdmf_path_for(const std::string& h5_path) {
+  std::filesystem::path p(h5_path);
+  p.replace_extension(".xmf");
+  return p.string();
+}
+
+}  // namespace silosense::io
