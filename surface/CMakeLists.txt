@@ -1,1 +1,6 @@
-# surface module: see surface/src
+# surface: free surface, reference volume, sensor models, surface files (docs/surface.md).
+# CGAL stays private: no public header includes it, so dependants do not pay for it.
+silosense_module(surface
+  SOURCES src/particle_bed.cpp src/height_grid.cpp src/tin_volume.cpp
+  DEPS silosense::io Eigen3::Eigen
+  PRIVATE_DEPS CGAL::CGAL fmt::fmt)
