@@ -1,0 +1,218 @@
+#include "silosense/optimize/objective.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <numeric>
+
+namespace silosense::optimize {
+namespace {
+
+struct NamedAggregate {
+  const char* name;
+  Aggregate aggregate;
+};
+constexpr NamedAggregate kAggregates[] = {{"mean", Aggregate::kMeanAbs},
+                                          {"rms", Aggregate::kRms},
+                                          {"max", Aggregate::kMaxAbs},
+                                          {"p95", Aggregate::kP95}};
+
+double max_bed_height(std::span<const io::HeightField> fields) {
+  double top = 0.0;
+  for (const io::HeightField& f : fields) {
+    for (double h : f.height_m) {
+      if (std::isfinite(h)) top = std::max(top, h);
+    }
+  }
+  return top;
+}
+
+}  // namespace
+
+std::string aggregate_name(Aggregate a) {
+  for (const NamedAggregate& n : kAggregates) {
+    if (n.aggregate == a) return n.name;
+  }
+  return "unknown";
+}
+
+Aggregate parse_aggregate(const std::string& name) {
+  for (const NamedAggregate& n : kAggregates) {
+    if (name == n.name) return n.aggregate;
+  }
+  throw io::InputError(
+      fmt::format("unknown objective '{}'; valid objectives: mean, rms, max, p95", name));
+}
+
+double ErrorStats::value(Aggregate a) const {
+  switch (a) {
+    case Aggregate::kMeanAbs: return mean_abs;
+    case Aggregate::kRms: return rms;
+    case Aggregate::kMaxAbs: return max_abs;
+    case Aggregate::kP95: return p95;
+  }
+  return max_abs;
+}
+
+ErrorStats error_stats(std::span<const double> errors, std::span<const double> weights) {
+  ErrorStats s;
+  std::vector<std::pair<double, double>> abs_w;  // |e|, weight
+  abs_w.reserve(errors.size());
+  double total = 0.0, sum_abs = 0.0, sum_sq = 0.0, sum = 0.0;
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    if (!(w > 0.0)) continue;
+    const double e = errors[i];
+    ++s.count;
+    total += w, sum += w * e, sum_abs += w * std::abs(e), sum_sq += w * e * e;
+    s.max_abs = std::max(s.max_abs, std::abs(e));
+    abs_w.emplace_back(std::abs(e), w);
+  }
+  if (s.count == 0) return s;
+  s.mean_abs = sum_abs / total;
+  s.rms = std::sqrt(sum_sq / total);
+  s.bias = sum / total;
+  s.scatter = std::sqrt(std::max(0.0, sum_sq / total - s.bias * s.bias));
+  std::sort(abs_w.begin(), abs_w.end());
+  double cumulative = 0.0;
+  s.p95 = abs_w.back().first;
+  for (const auto& [a, w] : abs_w) {
+    cumulative += w;
+    if (cumulative >= 0.95 * total * (1.0 - 1e-12)) {
+      s.p95 = a;
+      break;
+    }
+  }
+  return s;
+}
+
+io::Problems ObjectiveOptions::check(const std::string& where) const {
+  io::Problems p = estimator.check(where);
+  if (!(capacity_height_m >= 0.0) || !std::isfinite(capacity_height_m)) {
+    p.add(fmt::format("{}: capacity_height_m = {} must be finite and >= 0 (0: highest bed top)",
+                      where, capacity_height_m));
+  }
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    if (!(weights[i] >= 0.0) || !std::isfinite(weights[i])) {
+      p.add(fmt::format("{}: weight {} = {} must be finite and >= 0", where, i, weights[i]));
+    }
+  }
+  return p;
+}
+
+io::Problems check_fields(std::span<const io::HeightField> fields, double radius_m,
+                          const std::string& what) {
+  io::Problems p;
+  if (fields.empty()) p.add(fmt::format("{} is empty: give at least one surface", what));
+  for (const io::HeightField& f : fields) {
+    const std::string name = fmt::format("{} snapshot '{}/{}'", what, f.scenario_name, f.frame_name);
+    if (f.nx < 2 || f.ny < 2 || f.height_m.size() != f.nx * f.ny || !(f.spacing_m > 0.0)) {
+      p.add(fmt::format("{}: grid {}x{} with {} heights at spacing {} m is not a usable grid", name,
+                        f.nx, f.ny, f.height_m.size(), f.spacing_m));
+    }
+    if (!std::isfinite(f.reference_volume_m3) || f.reference_volume_m3 < 0.0) {
+      p.add(fmt::format("{}: reference volume {} m3 must be finite and >= 0", name,
+                        f.reference_volume_m3));
+    }
+    if (std::abs(f.silo_radius_m - radius_m) > 1e-9 * std::max(1.0, radius_m)) {
+      p.add(fmt::format("{}: silo radius {} m differs from {} m of the first snapshot; one "
+                        "objective covers one silo size", name, f.silo_radius_m, radius_m));
+    }
+  }
+  return p;
+}
+
+Objective::Objective(std::vector<io::HeightField> training, HeightSampler sampler,
+                     ObjectiveOptions options)
+    : training_(std::move(training)), sampler_(std::move(sampler)), options_(std::move(options)) {
+  io::Problems p = options_.check("objective");
+  radius_m_ = training_.empty() ? 0.0 : training_.front().silo_radius_m;
+  if (!training_.empty() && !(radius_m_ > 0.0)) {
+    p.add(fmt::format("training set: silo radius {} m must be positive", radius_m_));
+  }
+  p.append(check_fields(training_, radius_m_, "training set"));
+  if (!options_.weights.empty() && options_.weights.size() != training_.size()) {
+    p.add(fmt::format("objective: {} weights given for {} training snapshots",
+                      options_.weights.size(), training_.size()));
+  }
+  if (!sampler_) p.add("objective: no height sampler (sensor model) given");
+  p.throw_if_any();
+  const double height = options_.capacity_height_m > 0.0 ? options_.capacity_height_m
+                                                          : max_bed_height(training_);
+  capacity_m3_ = std::numbers::pi * radius_m_ * radius_m_ * height;
+  volumes_m3_.resize(static_cast<Eigen::Index>(training_.size()));
+  for (std::size_t i = 0; i < training_.size(); ++i) {
+    volumes_m3_(static_cast<Eigen::Index>(i)) = training_[i].reference_volume_m3;
+  }
+  if (options_.estimator.kind == EstimatorKind::kPod) {
+    pod_ = PodBasis::build(training_, options_.estimator.pod_modes);
+  }
+}
+
+Eigen::MatrixXd Objective::read_all(const Layout& layout,
+                                    std::span<const io::HeightField> fields) const {
+  Eigen::MatrixXd h(static_cast<Eigen::Index>(fields.size()), static_cast<Eigen::Index>(layout.size()));
+  for (std::size_t s = 0; s < layout.size(); ++s) {
+    const double x = layout.sensors[s].x_m(), y = layout.sensors[s].y_m();
+    for (std::size_t f = 0; f < fields.size(); ++f) {
+      h(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(s)) = sampler_(fields[f], x, y);
+    }
+  }
+  return h;
+}
+
+AffineEstimate Objective::fit(const Layout& layout, const Eigen::MatrixXd& training_heights) const {
+  if (!needs_training(options_.estimator.kind)) {
+    return prepare_estimator(options_.estimator, layout, nullptr);
+  }
+  TrainingReadings t{training_heights, volumes_m3_, &pod_};
+  return prepare_estimator(options_.estimator, layout, &t);
+}
+
+Evaluation Objective::judge(const AffineEstimate& est, const Eigen::MatrixXd& heights,
+                            std::span<const io::HeightField> fields,
+                            std::span<const double> weights) const {
+  Evaluation ev;
+  ev.estimator = est;
+  const Eigen::VectorXd estimates =
+      (heights * est.weights_m2).array() + est.offset_m3;
+  std::vector<double> e_current, e_capacity, w_current;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    SnapshotError s;
+    s.estimate_m3 = estimates(static_cast<Eigen::Index>(i));
+    s.reference_m3 = fields[i].reference_volume_m3;
+    const double diff = s.estimate_m3 - s.reference_m3;
+    const bool has_current = s.reference_m3 > kMinCurrentFractionOfCapacity * capacity_m3_;
+    // A non-finite estimate (a sensor read NaN) must never look good to the search.
+    s.relative_to_current = std::isfinite(diff) ? (has_current ? diff / s.reference_m3 : 0.0)
+                                                : INFINITY;
+    s.relative_to_capacity = std::isfinite(diff) ? diff / capacity_m3_ : INFINITY;
+    const double w = weights.empty() ? 1.0 : weights[i];
+    e_current.push_back(s.relative_to_current);
+    w_current.push_back(has_current ? w : 0.0);
+    e_capacity.push_back(s.relative_to_capacity);
+    ev.snapshots.push_back(s);
+  }
+  ev.current = error_stats(e_current, w_current);
+  ev.capacity = error_stats(e_capacity, weights);
+  ev.value = (options_.scale == ErrorScale::kCurrentVolume ? ev.current : ev.capacity)
+                 .value(options_.aggregate);
+  return ev;
+}
+
+Evaluation Objective::evaluate(const Layout& layout) const {
+  const Eigen::MatrixXd h = read_all(layout, training_);
+  return judge(fit(layout, h), h, training_, options_.weights);
+}
+
+Evaluation Objective::evaluate_on(const Layout& layout,
+                                  std::span<const io::HeightField> test) const {
+  check_fields(test, radius_m_, "test set").throw_if_any();
+  const AffineEstimate est = fit(layout, read_all(layout, training_));
+  return judge(est, read_all(layout, test), test, {});
+}
+
+double Objective::value(const Layout& layout) const { return evaluate(layout).value; }
+
+}  // namespace silosense::optimize

@@ -1,0 +1,13 @@
+if(NOT TARGET silosense_optimize)
+  return()
+endif()
+silosense_test(optimize_unit_tests
+  SOURCES test_geometry.cpp test_layout.cpp test_objective.cpp
+  LIBS silosense::optimize fmt::fmt
+  LABEL unit)
+# White-box: the geometry helpers are private to the module.
+target_include_directories(optimize_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/optimize/src)
+silosense_test(optimize_verification_tests
+  SOURCES test_estimator_verification.cpp test_search_verification.cpp
+  LIBS silosense::optimize fmt::fmt
+  LABEL verification)
