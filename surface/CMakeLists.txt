@@ -2,5 +2,6 @@
 # CGAL stays private: no public header includes it, so dependants do not pay for it.
 silosense_module(surface
   SOURCES src/particle_bed.cpp src/height_grid.cpp src/tin_volume.cpp
+          src/sensors.cpp src/scanner.cpp src/frame_volume.cpp
   DEPS silosense::io Eigen3::Eigen
   PRIVATE_DEPS CGAL::CGAL fmt::fmt)

@@ -125,40 +125,33 @@ double interpolate(const io::HeightField& f, double x_m, double y_m) {
 io::HeightField smooth(const io::HeightField& field, double sigma_m) {
   io::HeightField out = field;
   if (!(sigma_m > 0.0) || field.nx == 0) return out;
-  const double s = sigma_m / field.spacing_m;
-  const int half = static_cast<int>(std::ceil(3.0 * s));
-  std::vector<double> kernel(static_cast<std::size_t>(2 * half + 1));
-  for (int k = -half; k <= half; ++k) kernel[static_cast<std::size_t>(k + half)] = std::exp(-0.5 * k * k / (s * s));
+  // Gaussian smoothing as heat diffusion to variance sigma^2 with no flux through the wall: each
+  // explicit step with weight kLambda adds 2 kLambda spacing^2 of variance per axis and moves
+  // height only between neighbours, so the volume is conserved (a normalised convolution is not).
+  constexpr double kLambda = 0.2;
+  const double var = (sigma_m / field.spacing_m) * (sigma_m / field.spacing_m);
+  const int steps = std::max(1, static_cast<int>(std::ceil(var / (2.0 * kLambda))));
+  const double lambda = var / (2.0 * steps);
   const std::size_t nx = field.nx, ny = field.ny;
-  // Separable normalised convolution: smooth h*mask and mask, then divide.
-  std::vector<double> num(nx * ny, 0.0), den(nx * ny, 0.0), tn(nx * ny, 0.0), td(nx * ny, 0.0);
-  for (std::size_t p = 0; p < nx * ny; ++p) {
-    if (!std::isnan(field.height_m[p])) {
-      num[p] = field.height_m[p];
-      den[p] = 1.0;
-    }
-  }
-  const auto pass = [&](const std::vector<double>& a, std::vector<double>& b, bool along_x) {
+  std::vector<double> next(out.height_m.size());
+  for (int step = 0; step < steps; ++step) {
+    const std::vector<double>& h = out.height_m;
     for (std::size_t j = 0; j < ny; ++j) {
       for (std::size_t i = 0; i < nx; ++i) {
-        double acc = 0.0;
-        for (int k = -half; k <= half; ++k) {
-          const long ii = static_cast<long>(along_x ? i : j) + k;
-          if (ii < 0 || ii >= static_cast<long>(along_x ? nx : ny)) continue;
-          const std::size_t q = along_x ? j * nx + static_cast<std::size_t>(ii)
-                                        : static_cast<std::size_t>(ii) * nx + i;
-          acc += kernel[static_cast<std::size_t>(k + half)] * a[q];
+        const std::size_t p = j * nx + i;
+        if (std::isnan(h[p])) {
+          next[p] = h[p];
+          continue;
         }
-        b[j * nx + i] = acc;
+        double flux = 0.0;
+        if (i > 0 && !std::isnan(h[p - 1])) flux += h[p - 1] - h[p];
+        if (i + 1 < nx && !std::isnan(h[p + 1])) flux += h[p + 1] - h[p];
+        if (j > 0 && !std::isnan(h[p - nx])) flux += h[p - nx] - h[p];
+        if (j + 1 < ny && !std::isnan(h[p + nx])) flux += h[p + nx] - h[p];
+        next[p] = h[p] + lambda * flux;
       }
     }
-  };
-  pass(num, tn, true);
-  pass(den, td, true);
-  pass(tn, num, false);
-  pass(td, den, false);
-  for (std::size_t p = 0; p < nx * ny; ++p) {
-    if (!std::isnan(field.height_m[p])) out.height_m[p] = num[p] / den[p];
+    out.height_m.swap(next);
   }
   return out;
 }

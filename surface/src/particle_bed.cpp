@@ -177,6 +177,15 @@ std::array<double, 3> ParticleBed::centre(std::size_t k) const {
 }
 double ParticleBed::radius(std::size_t k) const { return impl_->spheres[k].r; }
 
+std::vector<std::array<double, 3>> ParticleBed::visible_tops() const {
+  std::vector<std::array<double, 3>> tops;
+  for (const Sphere& s : impl_->spheres) {
+    if (std::hypot(s.x, s.y) <= impl_->silo_radius && height_at(s.x, s.y) <= s.top())
+      tops.push_back({s.x, s.y, s.top()});
+  }
+  return tops;
+}
+
 double ParticleBed::height_at(double x_m, double y_m) const {
   const Impl& m = *impl_;
   if (m.spheres.empty() || !m.grid.inside(x_m, y_m)) return 0.0;

@@ -64,9 +64,12 @@ std::size_t wall_point_count(double silo_radius_m, double spacing_m) {
 }
 
 std::vector<Eigen::Vector3d> tin_points(const io::HeightField& field,
-                                        const HeightFunction& wall_height) {
+                                        const HeightFunction& wall_height,
+                                        const std::vector<Eigen::Vector3d>& extra) {
   const std::size_t m = wall_point_count(field.silo_radius_m, field.spacing_m);
   std::vector<Eigen::Vector3d> pts = interior_nodes(field, m);
+  for (const Eigen::Vector3d& p : extra)
+    if (inside_wall_polygon(p.x(), p.y(), field.silo_radius_m, m)) pts.push_back(p);
   for (std::size_t k = 0; k < m; ++k) {
     const double a = kTwoPi * static_cast<double>(k) / static_cast<double>(m);
     const double x = field.silo_radius_m * std::cos(a), y = field.silo_radius_m * std::sin(a);

@@ -42,8 +42,8 @@ HeightStats height_stats(const io::HeightField& field);
 // within two spacings when no corner is valid; NaN farther out.
 double interpolate(const io::HeightField& field, double x_m, double y_m);
 
-// Gaussian smoothing of scale sigma_m (normalised over the nodes inside the wall, so the wall does
-// not pull the edge down), truncated at 3 sigma. The reference volume is left for the caller.
+// Gaussian smoothing of scale sigma_m, as diffusion with no flux through the wall, so the sum of
+// the node heights is conserved. The reference volume is left for the caller.
 io::HeightField smooth(const io::HeightField& field, double sigma_m);
 
 }  // namespace silosense::surface

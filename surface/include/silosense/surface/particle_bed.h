@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "silosense/io/snapshot.h"
 
@@ -70,6 +71,10 @@ class ParticleBed {
   // nullopt when it leaves the wall circle first or points upwards.
   std::optional<RayHit> cast(const std::array<double, 3>& origin,
                              const std::array<double, 3>& direction) const;
+
+  // The top points (x, y, height) of the spheres whose top no other sphere covers: the maxima of
+  // the envelope, which a grid samples only by chance.
+  std::vector<std::array<double, 3>> visible_tops() const;
 
   // Sphere access for the volume and porosity code: centres use heights above the floor.
   std::size_t size() const;

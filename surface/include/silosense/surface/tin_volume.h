@@ -34,8 +34,10 @@ std::size_t wall_point_count(double silo_radius_m, double spacing_m);
 // The TIN's points: every valid node of `field` inside the inscribed polygon of the wall points,
 // plus the wall points at heights from `wall_height` (exact ray casts for a frame, the analytic
 // surface in tests).
+// `extra` points (e.g. the visible grain tops, the maxima a grid misses) join the nodes.
 std::vector<Eigen::Vector3d> tin_points(const io::HeightField& field,
-                                        const HeightFunction& wall_height);
+                                        const HeightFunction& wall_height,
+                                        const std::vector<Eigen::Vector3d>& extra = {});
 // As above with the wall heights taken from the nearest valid node (a height field alone does
 // not know the bed at the wall).
 std::vector<Eigen::Vector3d> tin_points(const io::HeightField& field);
