@@ -32,11 +32,11 @@ std::vector<std::array<double, 2>> gate_outline(const io::Gate& g, int circle_se
   return pts;
 }
 
-bool gate_contains(const io::Gate& g, double x, double y) {
+bool gate_contains(const io::Gate& g, double x, double y, double inset) {
   if (g.shape == "circle")
-    return std::hypot(x - g.center_x_m, y - g.center_y_m) < g.radius_m;
-  return std::abs(x - g.center_x_m) < 0.5 * g.size_x_m &&
-         std::abs(y - g.center_y_m) < 0.5 * g.size_y_m;
+    return std::hypot(x - g.center_x_m, y - g.center_y_m) < g.radius_m - inset;
+  return std::abs(x - g.center_x_m) < 0.5 * g.size_x_m - inset &&
+         std::abs(y - g.center_y_m) < 0.5 * g.size_y_m - inset;
 }
 
 namespace {

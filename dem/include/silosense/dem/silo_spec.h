@@ -61,7 +61,7 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
 double gate_min_width_m(const io::Gate& gate);
 // Corner points (rectangle) or the centre and radius (circle) as a convex outline, CCW.
 std::vector<std::array<double, 2>> gate_outline(const io::Gate& gate, int circle_segments = 48);
-// True when the point (x, y) lies inside the opening.
-bool gate_contains(const io::Gate& gate, double x, double y);
+// True when the point (x, y) lies inside the opening, at least `inset` from its edge.
+bool gate_contains(const io::Gate& gate, double x, double y, double inset = 0.0);
 
 }  // namespace silosense::dem
