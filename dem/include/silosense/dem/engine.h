@@ -1,0 +1,82 @@
+#pragma once
+// The DEM engine: built from a SystemSpec, stepped by velocity Verlet, read through plain values
+// (io::Frame, io::HistorySample). Results are identical bit for bit for any thread count.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "silosense/dem/particle_store.h"
+#include "silosense/dem/system_spec.h"
+#include "silosense/io/snapshot.h"
+
+namespace silosense::dem {
+
+// The registered contact models ("linear_pfc", "hertz_mindlin", "linear_pfc+rolling_epsd",
+// "hertz_mindlin+rolling_epsd").
+std::vector<std::string> contact_model_names();
+
+struct EnergyBudget {
+  double kinetic_j = 0.0;        // translational + rotational
+  double elastic_j = 0.0;        // stored in contact springs
+  double gravitational_j = 0.0;  // -sum m g.x (relative to the origin)
+  double total_j() const { return kinetic_j + elastic_j + gravitational_j; }
+};
+
+class Engine {
+ public:
+  // Validates everything (materials for the chosen model, walls, time step) and throws
+  // io::InputError listing every problem.
+  explicit Engine(const SystemSpec& spec);
+  ~Engine();
+  Engine(Engine&&) noexcept;
+  Engine& operator=(Engine&&) noexcept;
+
+  // One velocity-Verlet step; throws io::RuntimeFailure when a guard trips (checked every
+  // run.guard_every_steps steps).
+  void step();
+  // Steps until time_s() has grown by `seconds` (rounded to whole steps).
+  void advance(double seconds);
+
+  double time_s() const;
+  std::int64_t step_index() const;
+  double time_step_s() const;
+  double critical_time_step_s() const;
+  const RunSettings& settings() const;
+  const ParticleStore& particles() const;
+  std::size_t particle_count() const;
+  void set_threads(int threads);
+
+  // Removes the particles for which `remove(store, index)` is true; returns how many.
+  std::size_t remove_particles_if(const std::function<bool(const ParticleStore&, std::size_t)>& remove);
+  std::size_t remove_particles_below(double z_m);
+  double removed_mass_kg() const;
+  double total_mass_kg() const;
+
+  std::size_t wall_count() const;
+  bool wall_active(std::size_t index) const;
+  void remove_wall(std::size_t index);
+  void remove_wall(std::string_view name);
+
+  EnergyBudget energy() const;
+  double max_unbalanced_force() const;
+  double max_contact_force() const;
+  // Max unbalanced force / max contact force; +inf while nothing touches.
+  double mechanical_ratio() const;
+  std::size_t contact_count() const;
+  double max_overlap_ratio() const;
+  std::size_t neighbor_rebuilds() const;
+
+  io::Frame frame() const;
+  io::HistorySample history_sample() const;
+  // Throws io::RuntimeFailure when any guard fails (non-finite state, overlap, escape, energy).
+  void check_guards() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace silosense::dem

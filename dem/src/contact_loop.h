@@ -1,0 +1,183 @@
+#pragma once
+// The hot loop, one instantiation per contact model. Pass 1 evaluates every listed pair and
+// writes its own slot; pass 2 gathers, per particle and in list order, its pair slots, its wall
+// contacts and gravity. Each pass writes disjoint memory, so any thread count gives the same bits.
+#include <cmath>
+#include <vector>
+
+#include "engine_state.h"
+#include "parallel_for.h"
+#include "silosense/dem/contact_model.h"
+
+namespace silosense::dem {
+
+template <ContactModel M>
+class ContactLoop {
+ public:
+  using Params = typename M::Params;
+  static constexpr int kStride = M::kHistorySize;
+
+  static void check(const std::vector<Material>& materials, io::Problems& problems) {
+    for (const Material& m : materials) Params::check(m, problems);
+  }
+
+  ContactLoop(const std::vector<Material>& materials, const ModelOptions& options)
+      : count_(materials.size()) {
+    params_.reserve(count_ * count_);
+    for (const Material& a : materials) {
+      for (const Material& b : materials) params_.push_back(Params::combine(a, b, options));
+    }
+  }
+
+  const Params& params(std::size_t a, std::size_t b) const { return params_[a * count_ + b]; }
+
+  double stiffness_bound(std::size_t a, std::size_t b, double radius_eff, double ratio) const {
+    return M::stiffness_bound(params(a, b), radius_eff, ratio);
+  }
+
+  void compute(EngineState& s) const {
+    ParticleStore& p = s.particles;
+    const NeighborLists& l = s.lists;
+    ContactSlots& c = s.slots;
+    const double dt = s.dt;
+
+    parallel_for(s.threads, p.size(), [&](std::size_t i) {
+      for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
+        const std::size_t j = l.partner[k];
+        const Vec3 d = p.position[i] - p.position[j];
+        const double rsum = p.radius[i] + p.radius[j];
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= rsum * rsum) {
+          if (c.overlap[k] != 0.0) clear_pair(c, k);
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        ContactGeometry g;
+        g.normal = d / dist;
+        g.overlap = rsum - dist;
+        const Vec3 arm_i = -(p.radius[i] - 0.5 * g.overlap) * g.normal;
+        const Vec3 arm_j = (p.radius[j] - 0.5 * g.overlap) * g.normal;
+        g.rel_velocity = (p.velocity_pred[i] + p.angular_velocity_pred[i].cross(arm_i)) -
+                         (p.velocity_pred[j] + p.angular_velocity_pred[j].cross(arm_j));
+        g.rel_angvel = p.angular_velocity_pred[i] - p.angular_velocity_pred[j];
+        g.radius_eff = p.radius[i] * p.radius[j] / rsum;
+        g.mass_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+        g.rolling_inertia_eff = 0.0;
+        if constexpr (M::kUsesRollingInertia) {
+          g.rolling_inertia_eff = 1.0 / (1.0 / rolling_inertia(p, i) + 1.0 / rolling_inertia(p, j));
+        }
+        g.dt = dt;
+        const ContactForce f = M::evaluate(params(static_cast<std::size_t>(p.material[i]),
+                                                  static_cast<std::size_t>(p.material[j])),
+                                           g, &c.history[k * kStride]);
+        c.force[k] = f.force;
+        c.torque_i[k] = arm_i.cross(f.force) + f.torque;
+        c.torque_j[k] = -arm_j.cross(f.force) - f.torque;
+        c.overlap[k] = g.overlap;
+      }
+    });
+
+    parallel_for(s.threads, p.size(), [&](std::size_t i) {
+      Vec3 force = s.gravity / p.inv_mass[i];
+      Vec3 torque = Vec3::Zero();
+      for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
+        force += c.force[k];
+        torque += c.torque_i[k];
+      }
+      for (std::uint32_t r = l.rev_begin[i]; r < l.rev_begin[i + 1]; ++r) {
+        const std::uint32_t k = l.rev_slot[r];
+        force -= c.force[k];
+        torque += c.torque_j[k];
+      }
+      for (std::uint32_t w = l.wall_begin[i]; w < l.wall_begin[i + 1]; ++w) {
+        wall_contact(s, i, w, force, torque);
+      }
+      p.force[i] = force;
+      p.torque[i] = torque;
+    });
+  }
+
+  // Elastic energy of every touching contact, summed in slot order.
+  double elastic_energy(const EngineState& s) const {
+    const ParticleStore& p = s.particles;
+    const NeighborLists& l = s.lists;
+    const ContactSlots& c = s.slots;
+    double e = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
+        if (c.overlap[k] <= 0.0) continue;
+        const std::size_t j = l.partner[k];
+        ContactGeometry g{};
+        g.overlap = c.overlap[k];
+        g.radius_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+        e += M::elastic_energy(params(static_cast<std::size_t>(p.material[i]),
+                                      static_cast<std::size_t>(p.material[j])),
+                               g, &c.history[k * kStride]);
+      }
+      for (std::uint32_t w = l.wall_begin[i]; w < l.wall_begin[i + 1]; ++w) {
+        if (c.wall_overlap[w] <= 0.0) continue;
+        ContactGeometry g{};
+        g.overlap = c.wall_overlap[w];
+        g.radius_eff = p.radius[i];
+        e += M::elastic_energy(params(static_cast<std::size_t>(p.material[i]),
+                                      static_cast<std::size_t>(s.wall_material[l.wall_index[w]])),
+                               g, &c.wall_history[w * kStride]);
+      }
+    }
+    return e;
+  }
+
+ private:
+  static double rolling_inertia(const ParticleStore& p, std::size_t i) {
+    return 1.0 / p.inv_inertia[i] + p.radius[i] * p.radius[i] / p.inv_mass[i];
+  }
+
+  static void clear_pair(ContactSlots& c, std::size_t k) {
+    c.force[k].setZero();
+    c.torque_i[k].setZero();
+    c.torque_j[k].setZero();
+    c.overlap[k] = 0.0;
+    for (int q = 0; q < kStride; ++q) c.history[k * kStride + static_cast<std::size_t>(q)] = 0.0;
+  }
+
+  void wall_contact(EngineState& s, std::size_t i, std::uint32_t w, Vec3& force, Vec3& torque) const {
+    const ParticleStore& p = s.particles;
+    ContactSlots& c = s.slots;
+    const std::uint32_t wall = s.lists.wall_index[w];
+    double* h = &c.wall_history[w * kStride];
+    WallProximity q;
+    if (s.wall_active[wall]) q = s.walls[wall].proximity(p.position[i]);
+    if (!q.near || q.distance >= p.radius[i]) {
+      if (c.wall_overlap[w] != 0.0) {
+        c.wall_force[w].setZero();
+        c.wall_overlap[w] = 0.0;
+        for (int k = 0; k < kStride; ++k) h[k] = 0.0;
+      }
+      return;
+    }
+    ContactGeometry g;
+    g.normal = q.normal;
+    g.overlap = p.radius[i] - q.distance;
+    // The wall does not deform: the contact point lies on its surface.
+    const Vec3 arm = -q.distance * q.normal;
+    g.rel_velocity = p.velocity_pred[i] + p.angular_velocity_pred[i].cross(arm);
+    g.rel_angvel = p.angular_velocity_pred[i];
+    g.radius_eff = p.radius[i];
+    g.mass_eff = 1.0 / p.inv_mass[i];
+    g.rolling_inertia_eff = 0.0;
+    if constexpr (M::kUsesRollingInertia) g.rolling_inertia_eff = rolling_inertia(p, i);
+    g.dt = s.dt;
+    const ContactForce f = M::evaluate(
+        params(static_cast<std::size_t>(p.material[i]), static_cast<std::size_t>(s.wall_material[wall])),
+        g, h);
+    c.wall_force[w] = f.force;
+    c.wall_overlap[w] = g.overlap;
+    force += f.force;
+    torque += arm.cross(f.force) + f.torque;
+  }
+
+  std::size_t count_;
+  std::vector<Params> params_;
+};
+
+}  // namespace silosense::dem

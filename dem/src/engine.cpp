@@ -1,0 +1,384 @@
+// Building and stepping the engine. Integration is velocity Verlet for translation and rotation
+// (spheres: isotropic inertia, no gyroscopic term). Velocity-dependent forces (dashpots, shear
+// springs) are evaluated with the velocity predicted at the new time, v(t) + dt a(t), rather
+// than the half-step velocity, which keeps the restitution error second order in dt (cf. the
+// improved velocity Verlet of arXiv:2410.14798).
+#include "silosense/dem/engine.h"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "engine_impl.h"
+
+namespace silosense::dem {
+namespace {
+
+struct ModelEntry {
+  std::string_view name;
+  void (*check)(const std::vector<Material>&, io::Problems&);
+  AnyContactLoop (*make)(const std::vector<Material>&, const ModelOptions&);
+  int stride;
+};
+
+template <class M>
+ModelEntry entry(std::string_view name) {
+  return {name, &ContactLoop<M>::check,
+          [](const std::vector<Material>& m, const ModelOptions& o) -> AnyContactLoop {
+            return ContactLoop<M>(m, o);
+          },
+          M::kHistorySize};
+}
+
+// The registry of named models (one table, as LAMMPS' gran_sub_mod_register.cpp).
+const std::vector<ModelEntry>& model_table() {
+  static const std::vector<ModelEntry> table = {
+      entry<LinearPfc>("linear_pfc"),
+      entry<HertzMindlin>("hertz_mindlin"),
+      entry<WithRollingEpsd<LinearPfc>>("linear_pfc+rolling_epsd"),
+      entry<WithRollingEpsd<HertzMindlin>>("hertz_mindlin+rolling_epsd"),
+  };
+  return table;
+}
+
+bool finite(const Vec3& v) { return v.allFinite(); }
+
+// PFC local damping (PFC3D manual, "local damping"): F_k - alpha |F_k| sign(v_k) per component.
+Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
+  if (alpha == 0.0) return f;
+  Vec3 out;
+  for (int k = 0; k < 3; ++k) {
+    const double sign = v[k] > 0.0 ? 1.0 : (v[k] < 0.0 ? -1.0 : 0.0);
+    out[k] = f[k] - alpha * std::abs(f[k]) * sign;
+  }
+  return out;
+}
+
+void check_run(const RunSettings& r, io::Problems& problems) {
+  auto need = [&](bool ok, const std::string& line) {
+    if (!ok) problems.add(line);
+  };
+  need(r.duration_s >= 0.0, fmt::format("run.duration_s = {} must be >= 0", r.duration_s));
+  need(r.output_every_s >= 0.0, fmt::format("run.output_every_s = {} must be >= 0", r.output_every_s));
+  if (r.time_step_s) {
+    need(*r.time_step_s > 0.0, fmt::format("run.time_step_s = {} must be > 0 or \"auto\"", *r.time_step_s));
+  }
+  need(r.time_step_safety > 0.0 && r.time_step_safety <= 1.0,
+       fmt::format("run.time_step_safety = {} must be in (0, 1]", r.time_step_safety));
+  need(r.gravity.allFinite(), "run.gravity must be finite");
+  need(r.threads >= 0, fmt::format("run.threads = {} must be >= 0 (0: all cores)", r.threads));
+  need(r.local_damping >= 0.0 && r.local_damping < 1.0,
+       fmt::format("run.local_damping = {} must be in [0, 1)", r.local_damping));
+  need(r.neighbor_skin_ratio > 0.0,
+       fmt::format("run.neighbor_skin_ratio = {} must be > 0", r.neighbor_skin_ratio));
+  need(r.resort_every_rebuilds >= 0,
+       fmt::format("run.resort_every_rebuilds = {} must be >= 0", r.resort_every_rebuilds));
+  need(r.max_overlap_ratio > 0.0 && r.max_overlap_ratio < 1.0,
+       fmt::format("run.max_overlap_ratio = {} must be in (0, 1)", r.max_overlap_ratio));
+  need(r.energy_growth_limit > 0.0,
+       fmt::format("run.energy_growth_limit = {} must be > 0", r.energy_growth_limit));
+  need(r.guard_every_steps > 0,
+       fmt::format("run.guard_every_steps = {} must be > 0", r.guard_every_steps));
+}
+
+}  // namespace
+
+std::vector<std::string> contact_model_names() {
+  std::vector<std::string> out;
+  for (const auto& e : model_table()) out.emplace_back(e.name);
+  return out;
+}
+
+Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
+  EngineState& s = impl_->s;
+  io::Problems problems;
+  s.run = spec.run;
+  check_run(spec.run, problems);
+
+  const ModelEntry* model = nullptr;
+  for (const auto& e : model_table()) {
+    if (e.name == spec.run.contact_model) model = &e;
+  }
+  if (!model) {
+    problems.add(fmt::format("run.contact_model = \"{}\" is not a contact model; valid: {}",
+                             spec.run.contact_model, fmt::join(contact_model_names(), ", ")));
+  }
+
+  std::map<std::string, std::int32_t> material_index;
+  for (const Material& m : spec.materials) {
+    if (!material_index.emplace(m.name, static_cast<std::int32_t>(s.materials.size())).second) {
+      problems.add(fmt::format("material.{} is defined twice", m.name));
+    }
+    s.materials.push_back(m);
+  }
+  if (model) model->check(s.materials, problems);
+  auto known = [&] {
+    std::vector<std::string> names;
+    for (const auto& [name, index] : material_index) names.push_back(name);
+    return fmt::format("{}", fmt::join(names, ", "));
+  };
+
+  // Particles.
+  ParticleStore& p = s.particles;
+  p.resize(spec.particles.size());
+  std::set<std::int64_t> ids;
+  std::set<std::int32_t> used_materials;
+  for (std::size_t i = 0; i < spec.particles.size(); ++i) {
+    const ParticleSpec& q = spec.particles[i];
+    const auto it = material_index.find(q.material);
+    if (it == material_index.end()) {
+      problems.add(fmt::format("particle[{}].material = \"{}\" is not defined; known: {}", i,
+                               q.material, known()));
+      continue;
+    }
+    if (!(q.radius > 0.0) || !std::isfinite(q.radius)) {
+      problems.add(fmt::format("particle[{}].radius = {} must be > 0", i, q.radius));
+      continue;
+    }
+    if (!finite(q.position) || !finite(q.velocity) || !finite(q.angular_velocity)) {
+      problems.add(fmt::format("particle[{}] has a non-finite position or velocity", i));
+    }
+    const Material& m = s.materials[static_cast<std::size_t>(it->second)];
+    if (!(m.density > 0.0) || !std::isfinite(m.density)) {
+      problems.add(fmt::format("material.{}.density = {} must be > 0 (particle[{}] uses it)",
+                               m.name, m.density, i));
+      continue;
+    }
+    const std::int64_t id = q.id >= 0 ? q.id : static_cast<std::int64_t>(i);
+    if (!ids.insert(id).second) problems.add(fmt::format("particle[{}].id = {} is used twice", i, id));
+    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * q.radius * q.radius * q.radius;
+    p.position[i] = q.position;
+    p.velocity[i] = q.velocity;
+    p.angular_velocity[i] = q.angular_velocity;
+    p.velocity_pred[i] = q.velocity;
+    p.angular_velocity_pred[i] = q.angular_velocity;
+    p.force[i].setZero();
+    p.torque[i].setZero();
+    p.radius[i] = q.radius;
+    p.inv_mass[i] = 1.0 / mass;
+    p.inv_inertia[i] = 1.0 / (0.4 * mass * q.radius * q.radius);
+    p.material[i] = it->second;
+    p.id[i] = id;
+    used_materials.insert(it->second);
+  }
+
+  // Walls.
+  std::set<std::int32_t> wall_materials;
+  for (std::size_t w = 0; w < spec.walls.size(); ++w) {
+    const WallSpec& ws = spec.walls[w];
+    s.walls.emplace_back(ws, w, problems);
+    const auto it = material_index.find(ws.material);
+    if (it == material_index.end()) {
+      problems.add(fmt::format("wall[{}].material = \"{}\" is not defined; known: {}", w,
+                               ws.material, known()));
+    }
+    s.wall_material.push_back(it == material_index.end() ? 0 : it->second);
+    if (it != material_index.end()) wall_materials.insert(it->second);
+    s.wall_active.push_back(1);
+    s.wall_remove_at.push_back(ws.remove_at_s);
+    s.wall_names.push_back(ws.name);
+    if (ws.remove_at_s && !(*ws.remove_at_s >= 0.0)) {
+      problems.add(fmt::format("wall[{}].remove_at_s = {} must be >= 0", w, *ws.remove_at_s));
+    }
+  }
+  problems.throw_if_any();
+
+  impl_->loop = model->make(s.materials, s.run.model_options);
+  s.slots.stride = model->stride;
+
+  // Critical time step sqrt(m_min / k_max) over the pairs this run can form.
+  double m_min = std::numeric_limits<double>::infinity();
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    m_min = std::min(m_min, p.mass(i));
+    r_max = std::max(r_max, p.radius[i]);
+  }
+  double k_max = 0.0;
+  std::visit(
+      [&](const auto& l) {
+        for (auto a : used_materials) {
+          for (auto b : used_materials) {
+            k_max = std::max(k_max, l.stiffness_bound(static_cast<std::size_t>(a),
+                                                      static_cast<std::size_t>(b), 0.5 * r_max,
+                                                      s.run.max_overlap_ratio));
+          }
+          for (auto b : wall_materials) {
+            k_max = std::max(k_max, l.stiffness_bound(static_cast<std::size_t>(a),
+                                                      static_cast<std::size_t>(b), r_max,
+                                                      s.run.max_overlap_ratio));
+          }
+        }
+      },
+      *impl_->loop);
+  s.dt_critical = k_max > 0.0 ? std::sqrt(m_min / k_max) : std::numeric_limits<double>::infinity();
+  if (s.run.time_step_s) {
+    s.dt = *s.run.time_step_s;
+    if (s.dt > s.dt_critical) {
+      problems.add(fmt::format(
+          "run.time_step_s = {:.6g} s is above the stable time step sqrt(m_min / k_max) = {:.6g} s "
+          "(m_min = {:.6g} kg, k_max = {:.6g} N/m); give a smaller step or \"auto\" "
+          "(= run.time_step_safety {} x the stable step)",
+          s.dt, s.dt_critical, m_min, k_max, s.run.time_step_safety));
+    }
+  } else {
+    s.dt = s.run.time_step_safety * s.dt_critical;
+    if (!std::isfinite(s.dt)) {
+      problems.add("run.time_step_s = \"auto\" needs at least one particle with a stiff material; "
+                   "give run.time_step_s as a number");
+    }
+  }
+  problems.throw_if_any();
+
+  s.threads = s.run.threads > 0 ? s.run.threads : omp_get_max_threads();
+  s.gravity = s.run.gravity;
+  s.skin = s.run.neighbor_skin_ratio * r_max;
+
+  // Domain: given, or the initial extent (particles and finite walls) generously padded.
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    lo = lo.cwiseMin(p.position[i] - Vec3::Constant(p.radius[i]));
+    hi = hi.cwiseMax(p.position[i] + Vec3::Constant(p.radius[i]));
+  }
+  for (const auto& w : s.walls) {
+    for (const Vec3& v : w.extent_points()) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+  }
+  if (p.size() == 0 && !lo.allFinite()) lo = hi = Vec3::Zero();
+  const double pad = std::max(2.0 * (hi - lo).maxCoeff(), 100.0 * r_max);
+  s.domain_min = s.run.domain_min.value_or(lo - Vec3::Constant(pad));
+  s.domain_max = s.run.domain_max.value_or(hi + Vec3::Constant(pad));
+
+  build_neighbor_lists(p, s.walls, s.wall_active, s.skin, s.threads, s.lists);
+  restore_history({}, s);
+  impl_->compute_forces();
+
+  const EnergyBudget e = energy();
+  s.energy_start = e.total_j();
+  const double height = std::abs((s.domain_max - s.domain_min).dot(s.gravity.normalized()));
+  s.energy_scale = e.kinetic_j + e.elastic_j +
+                   (s.gravity.norm() > 0.0 ? total_mass_kg() * s.gravity.norm() * height : 0.0);
+}
+
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+
+void Engine::Impl::rebuild(const std::vector<char>* erase) {
+  const HistoryArchive archive = save_history(s);
+  ParticleStore& p = s.particles;
+  if (erase) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if ((*erase)[i]) s.removed_mass += p.mass(i);
+    }
+    p.erase_flagged(*erase);
+  }
+  const int every = s.run.resort_every_rebuilds;
+  if (every > 0 && s.rebuilds % static_cast<std::size_t>(every) == 0 && p.size() > 0) {
+    double r_max = 0.0;
+    for (double r : p.radius) r_max = std::max(r_max, r);
+    p.permute(cell_order(p, 2.0 * r_max + s.skin));
+  }
+  build_neighbor_lists(p, s.walls, s.wall_active, s.skin, s.threads, s.lists);
+  restore_history(archive, s);
+  ++s.rebuilds;
+}
+
+void Engine::step() {
+  EngineState& s = impl_->s;
+  ParticleStore& p = s.particles;
+  bool rebuild = false;
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    if (s.wall_active[w] && s.wall_remove_at[w] && s.time >= *s.wall_remove_at[w] - 0.5 * s.dt) {
+      s.wall_active[w] = 0;
+      rebuild = true;
+    }
+  }
+
+  const double dt = s.dt;
+  const double half = 0.5 * dt;
+  const double alpha = s.run.local_damping;
+  parallel_for(s.threads, p.size(), [&](std::size_t i) {
+    const Vec3 a = damped(p.force[i], p.velocity[i], alpha) * p.inv_mass[i];
+    const Vec3 b = damped(p.torque[i], p.angular_velocity[i], alpha) * p.inv_inertia[i];
+    p.velocity[i] += half * a;
+    p.angular_velocity[i] += half * b;
+    p.position[i] += dt * p.velocity[i];
+    p.velocity_pred[i] = p.velocity[i] + half * a;
+    p.angular_velocity_pred[i] = p.angular_velocity[i] + half * b;
+  });
+  ++s.step;
+  s.time = static_cast<double>(s.step) * dt;
+
+  if (!rebuild) {
+    const double moved = parallel_max(s.threads, p.size(), [&](std::size_t i) {
+      return (p.position[i] - s.lists.position_at_build[i]).squaredNorm();
+    });
+    rebuild = !(moved <= 0.25 * s.skin * s.skin);  // NaN positions rebuild too (guards catch them)
+  }
+  if (rebuild) impl_->rebuild();
+  impl_->compute_forces();
+
+  parallel_for(s.threads, p.size(), [&](std::size_t i) {
+    p.velocity[i] += half * damped(p.force[i], p.velocity_pred[i], alpha) * p.inv_mass[i];
+    p.angular_velocity[i] +=
+        half * damped(p.torque[i], p.angular_velocity_pred[i], alpha) * p.inv_inertia[i];
+  });
+  if (s.step % s.run.guard_every_steps == 0) check_guards();
+}
+
+void Engine::advance(double seconds) {
+  const auto steps = static_cast<std::int64_t>(std::llround(seconds / impl_->s.dt));
+  for (std::int64_t k = 0; k < steps; ++k) step();
+}
+
+void Engine::set_threads(int threads) {
+  impl_->s.threads = threads > 0 ? threads : omp_get_max_threads();
+}
+
+std::size_t Engine::remove_particles_if(
+    const std::function<bool(const ParticleStore&, std::size_t)>& remove) {
+  const ParticleStore& p = impl_->s.particles;
+  std::vector<char> flags(p.size(), 0);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (remove(p, i)) {
+      flags[i] = 1;
+      ++count;
+    }
+  }
+  if (count > 0) impl_->rebuild(&flags);
+  return count;
+}
+
+std::size_t Engine::remove_particles_below(double z_m) {
+  return remove_particles_if(
+      [z_m](const ParticleStore& p, std::size_t i) { return p.position[i].z() < z_m; });
+}
+
+void Engine::remove_wall(std::size_t index) {
+  EngineState& s = impl_->s;
+  if (index >= s.walls.size() || !s.wall_active[index]) return;
+  s.wall_active[index] = 0;
+  impl_->rebuild();
+}
+
+void Engine::remove_wall(std::string_view name) {
+  EngineState& s = impl_->s;
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    if (s.wall_names[w] == name) {
+      remove_wall(w);
+      return;
+    }
+  }
+  throw io::InputError(fmt::format("no wall named \"{}\"", name));
+}
+
+}  // namespace silosense::dem

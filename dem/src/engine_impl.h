@@ -1,0 +1,36 @@
+#pragma once
+// Engine internals shared by engine.cpp (building, stepping) and engine_report.cpp (energy,
+// statistics, guards, frames).
+#include <optional>
+#include <variant>
+
+#include "contact_loop.h"
+#include "engine_state.h"
+#include "silosense/dem/engine.h"
+#include "silosense/dem/hertz_mindlin.h"
+#include "silosense/dem/linear_pfc.h"
+#include "silosense/dem/rolling_resistance.h"
+
+namespace silosense::dem {
+
+// One alternative per registered model; std::visit picks the instantiation once per pass.
+using AnyContactLoop =
+    std::variant<ContactLoop<LinearPfc>, ContactLoop<HertzMindlin>,
+                 ContactLoop<WithRollingEpsd<LinearPfc>>, ContactLoop<WithRollingEpsd<HertzMindlin>>>;
+
+struct Engine::Impl {
+  EngineState s;
+  std::optional<AnyContactLoop> loop;
+
+  // Saves history, optionally drops flagged particles, re-sorts when due, rebuilds the lists
+  // and restores history.
+  void rebuild(const std::vector<char>* erase = nullptr);
+  void compute_forces() {
+    std::visit([this](const auto& l) { l.compute(s); }, *loop);
+  }
+  double elastic_energy() const {
+    return std::visit([this](const auto& l) { return l.elastic_energy(s); }, *loop);
+  }
+};
+
+}  // namespace silosense::dem

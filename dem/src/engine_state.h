@@ -1,0 +1,76 @@
+#pragma once
+// Everything an Engine holds apart from its contact model: particles, walls, lists, the
+// per-contact slots and the clock. ContactLoop<Model> reads and writes it.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "neighbor_list.h"
+#include "silosense/dem/material.h"
+#include "silosense/dem/system_spec.h"
+#include "silosense/dem/wall.h"
+
+namespace silosense::dem {
+
+// Per-contact storage, one slot per list entry. Each contact writes only its own slot; the
+// particle gather reads them in list order.
+struct ContactSlots {
+  int stride = 0;  // history doubles per contact (the model's kHistorySize)
+  std::vector<double> history;
+  std::vector<Vec3> force;     // on the row particle i
+  std::vector<Vec3> torque_i;  // total torque on i (lever arm and couple)
+  std::vector<Vec3> torque_j;
+  std::vector<double> overlap;  // 0 when not touching
+  std::vector<double> wall_history;
+  std::vector<Vec3> wall_force;
+  std::vector<double> wall_overlap;
+
+  void resize(std::size_t pairs, std::size_t wall_pairs);
+};
+
+// Contact history keyed by particle ids (and wall index), so that it survives list rebuilds,
+// re-sorting and particle removal. Stored as seen from the lower id.
+struct HistoryArchive {
+  struct Key {
+    std::int64_t a;
+    std::int64_t b;  // partner id, or wall index for wall contacts
+    auto operator<=>(const Key&) const = default;
+  };
+  std::vector<Key> pair_keys;
+  std::vector<double> pair_values;  // stride doubles per key, plus the overlap
+  std::vector<Key> wall_keys;
+  std::vector<double> wall_values;
+};
+
+struct EngineState {
+  ParticleStore particles;
+  std::vector<Material> materials;
+  std::vector<PreparedWall> walls;
+  std::vector<std::int32_t> wall_material;
+  std::vector<char> wall_active;
+  std::vector<std::optional<double>> wall_remove_at;
+  std::vector<std::string> wall_names;
+  NeighborLists lists;
+  ContactSlots slots;
+  RunSettings run;
+  Vec3 gravity = Vec3::Zero();
+  double dt = 0.0;
+  double dt_critical = 0.0;
+  double time = 0.0;
+  std::int64_t step = 0;
+  int threads = 1;
+  double skin = 0.0;
+  std::size_t rebuilds = 0;
+  double removed_mass = 0.0;
+  Vec3 domain_min = Vec3::Zero();
+  Vec3 domain_max = Vec3::Zero();
+  double energy_start = 0.0;
+  double energy_scale = 0.0;
+};
+
+HistoryArchive save_history(const EngineState& s);
+// Resizes the slots to the current lists and refills the history of contacts that still exist.
+void restore_history(const HistoryArchive& archive, EngineState& s);
+
+}  // namespace silosense::dem

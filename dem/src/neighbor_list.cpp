@@ -1,0 +1,155 @@
+#include "neighbor_list.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "parallel_for.h"
+
+namespace silosense::dem {
+namespace {
+
+struct CellGrid {
+  Vec3 origin;
+  double cell = 1.0;
+  std::array<long, 3> dims{1, 1, 1};
+  std::vector<std::uint32_t> cell_of;     // per particle
+  std::vector<std::uint32_t> cell_start;  // size cells + 1
+  std::vector<std::uint32_t> members;     // particles by cell
+
+  long index(long x, long y, long z) const { return (z * dims[1] + y) * dims[0] + x; }
+};
+
+CellGrid make_grid(const ParticleStore& p, double min_cell) {
+  CellGrid g;
+  const std::size_t n = p.size();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+  }
+  if (n == 0) lo = hi = Vec3::Zero();
+  const Vec3 extent = hi - lo;
+  g.origin = lo;
+  g.cell = min_cell;
+  // Keep the grid near one cell per particle: a sparse bed in a big box must not allocate
+  // millions of empty cells.
+  const double cap = 2.0 * static_cast<double>(n) + 64.0;
+  for (;;) {
+    for (int d = 0; d < 3; ++d) g.dims[d] = static_cast<long>(extent[d] / g.cell) + 1;
+    if (static_cast<double>(g.dims[0]) * static_cast<double>(g.dims[1]) *
+            static_cast<double>(g.dims[2]) <= cap) break;
+    g.cell *= 1.25;
+  }
+  const std::size_t cells = static_cast<std::size_t>(g.dims[0] * g.dims[1] * g.dims[2]);
+  g.cell_of.resize(n);
+  g.cell_start.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    long c[3];
+    for (int d = 0; d < 3; ++d) {
+      c[d] = std::clamp(static_cast<long>((p.position[i][d] - lo[d]) / g.cell), 0L, g.dims[d] - 1);
+    }
+    g.cell_of[i] = static_cast<std::uint32_t>(g.index(c[0], c[1], c[2]));
+    ++g.cell_start[g.cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
+  g.members.resize(n);
+  std::vector<std::uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) g.members[fill[g.cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  return g;
+}
+
+double max_radius(const ParticleStore& p) {
+  double r = 0.0;
+  for (double x : p.radius) r = std::max(r, x);
+  return r;
+}
+
+// Prefix sum of per-row counts into a CSR begin array.
+void prefix(std::vector<std::uint32_t>& begin) {
+  for (std::size_t k = 1; k < begin.size(); ++k) begin[k] += begin[k - 1];
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> cell_order(const ParticleStore& p, double cell_size) {
+  return make_grid(p, cell_size).members;
+}
+
+void build_neighbor_lists(const ParticleStore& p, const std::vector<PreparedWall>& walls,
+                          const std::vector<char>& wall_active, double skin, int threads,
+                          NeighborLists& lists) {
+  const std::size_t n = p.size();
+  const CellGrid g = make_grid(p, 2.0 * max_radius(p) + skin);
+
+  // Two passes over the same loop (count, then fill) keep the list order fixed.
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const std::uint32_t c = g.cell_of[i];
+    const long cx = c % g.dims[0];
+    const long cy = (c / g.dims[0]) % g.dims[1];
+    const long cz = c / (g.dims[0] * g.dims[1]);
+    for (long z = std::max(cz - 1, 0L); z <= std::min(cz + 1, g.dims[2] - 1); ++z) {
+      for (long y = std::max(cy - 1, 0L); y <= std::min(cy + 1, g.dims[1] - 1); ++y) {
+        for (long x = std::max(cx - 1, 0L); x <= std::min(cx + 1, g.dims[0] - 1); ++x) {
+          const auto cell = static_cast<std::size_t>(g.index(x, y, z));
+          for (std::uint32_t k = g.cell_start[cell]; k < g.cell_start[cell + 1]; ++k) {
+            const std::uint32_t j = g.members[k];
+            if (j <= i) continue;
+            const double cut = p.radius[i] + p.radius[j] + skin;
+            if ((p.position[i] - p.position[j]).squaredNorm() < cut * cut) emit(j);
+          }
+        }
+      }
+    }
+  };
+  lists.pair_begin.assign(n + 1, 0);
+  parallel_for(threads, n, [&](std::size_t i) {
+    std::uint32_t count = 0;
+    visit(i, [&](std::uint32_t) { ++count; });
+    lists.pair_begin[i + 1] = count;
+  });
+  prefix(lists.pair_begin);
+  lists.partner.resize(lists.pair_begin[n]);
+  parallel_for(threads, n, [&](std::size_t i) {
+    std::uint32_t at = lists.pair_begin[i];
+    visit(i, [&](std::uint32_t j) { lists.partner[at++] = j; });
+  });
+
+  // Reverse CSR, filled in slot order.
+  lists.rev_begin.assign(n + 1, 0);
+  for (std::uint32_t j : lists.partner) ++lists.rev_begin[j + 1];
+  prefix(lists.rev_begin);
+  lists.rev_slot.resize(lists.partner.size());
+  {
+    std::vector<std::uint32_t> fill(lists.rev_begin.begin(), lists.rev_begin.end() - 1);
+    for (std::size_t s = 0; s < lists.partner.size(); ++s) {
+      lists.rev_slot[fill[lists.partner[s]]++] = static_cast<std::uint32_t>(s);
+    }
+  }
+
+  // Particle-wall slots: every active wall within reach of r + skin.
+  auto wall_visit = [&](std::size_t i, auto&& emit) {
+    const double reach = p.radius[i] + skin;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (!wall_active[w]) continue;
+      const WallProximity q = walls[w].proximity(p.position[i], reach);
+      if (q.near && q.distance < reach) emit(static_cast<std::uint32_t>(w));
+    }
+  };
+  lists.wall_begin.assign(n + 1, 0);
+  parallel_for(threads, n, [&](std::size_t i) {
+    std::uint32_t count = 0;
+    wall_visit(i, [&](std::uint32_t) { ++count; });
+    lists.wall_begin[i + 1] = count;
+  });
+  prefix(lists.wall_begin);
+  lists.wall_index.resize(lists.wall_begin[n]);
+  parallel_for(threads, n, [&](std::size_t i) {
+    std::uint32_t at = lists.wall_begin[i];
+    wall_visit(i, [&](std::uint32_t w) { lists.wall_index[at++] = w; });
+  });
+  lists.position_at_build = p.position;
+}
+
+}  // namespace silosense::dem

@@ -1,0 +1,469 @@
+#include "silosense/dem/silo_run.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "random.h"
+#include "silo_fill.h"
+#include "silosense/dem/engine.h"
+#include "silosense/io/errors.h"
+#include "silosense/io/snapshot_file.h"
+#include "silosense/io/version.h"
+
+namespace silosense::dem {
+
+const char* to_string(DischargeEnd end) {
+  switch (end) {
+    case DischargeEnd::kEmptied: return "emptied";
+    case DischargeEnd::kStopFraction: return "stop fraction reached";
+    case DischargeEnd::kMaxTime: return "maximum time reached";
+    case DischargeEnd::kJammed: return "jammed";
+    case DischargeEnd::kStalled: return "flow stopped (residual heap)";
+  }
+  return "unknown";
+}
+
+io::RunInfo silo_run_info(const SiloScenario& s) {
+  io::RunInfo info;
+  info.scenario_name = s.name;
+  info.scenario_text = s.text;
+  info.tool_version = io::version_string();
+  info.silo = s.silo.geometry;
+  for (const auto& m : s.system.materials) info.materials.push_back(m.record());
+  return info;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const Material& find_material(const SystemSpec& spec, const std::string& name) {
+  for (const auto& m : spec.materials)
+    if (m.name == name) return m;
+  throw io::InputError(fmt::format("material \"{}\" is not defined", name));
+}
+
+// Cylinder wall, and the floor with one hole per gate (closed until the gate opens).
+std::vector<WallSpec> silo_walls(const SiloScenario& s, double top_z) {
+  const auto& g = s.silo.geometry;
+  std::vector<WallSpec> walls;
+  walls.push_back({"wall", CylinderWall{0.0, 0.0, g.radius_m, g.floor_z_m, top_z},
+                   s.silo.wall_material, std::nullopt});
+  FloorWall floor;
+  floor.z = g.floor_z_m;
+  for (const auto& gate : g.gates) {
+    FloorHole hole;
+    if (gate.shape == "circle") {
+      hole.circle = true;
+      hole.center_x = gate.center_x_m;
+      hole.center_y = gate.center_y_m;
+      hole.radius = gate.radius_m;
+    } else {
+      hole.polygon = gate_outline(gate);
+    }
+    floor.holes.push_back(hole);
+  }
+  walls.push_back({"floor", floor, s.silo.wall_material, std::nullopt});
+  return walls;
+}
+
+struct Grains {
+  std::vector<PlacedSphere> spheres;
+  double radius_scale = 1.0;
+};
+
+// Final radii uniform in [rmin, rmax]; with a given count, scaled (ratio kept) so that the
+// grains fill the region at the target porosity: PFC's radius expansion sets sizes this way.
+std::vector<double> draw_radii(const FillSpec& f, double R, double& scale, Rng& rng) {
+  std::size_t n = f.particles > 0 ? static_cast<std::size_t>(f.particles)
+                                  : grains_for_fill(R, f.height_m, f.porosity, f.radius_min_m,
+                                                    f.radius_max_m);
+  std::vector<double> radii(n);
+  for (auto& r : radii) r = rng.uniform(f.radius_min_m, f.radius_max_m);
+  scale = 1.0;
+  if (f.particles > 0 && f.method == FillSpec::Method::kRadiusExpansion) {
+    double solid = 0.0;
+    for (double r : radii) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double target = (1.0 - f.porosity) * std::numbers::pi * R * R * f.height_m;
+    scale = std::cbrt(target / solid);
+    for (auto& r : radii) r *= scale;
+  }
+  return radii;
+}
+
+SystemSpec phase_spec(const SiloScenario& s, const std::vector<WallSpec>& walls) {
+  SystemSpec spec;
+  spec.materials = s.system.materials;
+  spec.run = s.system.run;
+  spec.walls = walls;
+  return spec;
+}
+
+std::vector<ParticleSpec> to_particles(const std::vector<PlacedSphere>& spheres,
+                                       const std::string& material, std::int64_t first_id) {
+  std::vector<ParticleSpec> out;
+  out.reserve(spheres.size());
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    ParticleSpec p;
+    p.position = spheres[i].position;
+    p.radius = spheres[i].radius;
+    p.material = material;
+    p.id = first_id + static_cast<std::int64_t>(i);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<PlacedSphere> spheres_of(const Engine& e) {
+  const auto& ps = e.particles();
+  std::vector<PlacedSphere> out(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) out[i] = {ps.position[i], ps.radius[i]};
+  return out;
+}
+
+class Reporter {
+ public:
+  Reporter(const SiloRunOptions& o) : options_(o), start_(Clock::now()), last_(start_) {}
+  void maybe(const Engine& e, SiloPhase phase, double phase_time, double limit, double fraction,
+             bool force = false) {
+    if (!options_.progress) return;
+    const auto now = Clock::now();
+    if (!force && std::chrono::duration<double>(now - last_).count() < options_.progress_every_s)
+      return;
+    last_ = now;
+    SiloProgress p;
+    p.phase = phase;
+    p.phase_time_s = phase_time;
+    p.phase_limit_s = limit;
+    p.particles = e.particle_count();
+    p.discharged_fraction = fraction;
+    p.mechanical_ratio = e.mechanical_ratio();
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    p.particle_steps_per_s = wall > 0 ? particle_steps_ / wall : 0.0;
+    p.wall_time_s = wall;
+    if (phase != phase_) {
+      phase_ = phase;
+      phase_start_ = now;
+    }
+    // Time-based phases: the wall time per simulated second so far, over what is left.
+    const double phase_wall = std::chrono::duration<double>(now - phase_start_).count();
+    if (phase != SiloPhase::kFill && phase_time > 0 && limit > phase_time)
+      p.eta_s = phase_wall / phase_time * (limit - phase_time);
+    options_.progress(p);
+  }
+  void count(const Engine& e, std::int64_t steps) {
+    particle_steps_ += static_cast<double>(e.particle_count()) * static_cast<double>(steps);
+  }
+  double wall_time() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  const SiloRunOptions& options_;
+  Clock::time_point start_, last_, phase_start_;
+  SiloPhase phase_ = SiloPhase::kDone;
+  double particle_steps_ = 0.0;
+};
+
+// Steps `e` for `seconds` of simulated time in chunks, counting throughput.
+void advance_counted(Engine& e, double seconds, Reporter& rep) {
+  const std::int64_t before = e.step_index();
+  e.advance(seconds);
+  rep.count(e, e.step_index() - before);
+}
+
+// Radius expansion (thesis section 5; PFC manual): grains generated at radius/multiplier at
+// random, then grown in stages m = ((1 - n) / (1 - n0))^(1/3) with gravity and friction off, each
+// stage cycled until the overlaps relax.
+Engine fill_radius_expansion(const SiloScenario& s, const std::vector<WallSpec>& walls,
+                             SiloRunSummary& summary, Rng& rng, Reporter& rep) {
+  const FillSpec& f = s.silo.fill;
+  const double R = s.silo.geometry.radius_m;
+  double scale = 1.0;
+  auto radii = draw_radii(f, R, scale, rng);
+  summary.radius_scale = scale;
+  std::vector<double> start_radii(radii);
+  for (auto& r : start_radii) r /= f.initial_multiplier;
+  auto spheres = place_random_in_cylinder(R, s.silo.geometry.floor_z_m,
+                                          s.silo.geometry.floor_z_m + f.height_m, start_radii, {},
+                                          rng);
+  if (spheres.size() < radii.size())
+    throw io::InputError(fmt::format(
+        "{}: only {} of {} grains fit into the fill region at radius / initial_multiplier; raise "
+        "fill.initial_multiplier or fill.height, or lower fill.particles",
+        s.name, spheres.size(), radii.size()));
+  summary.particles_generated = spheres.size();
+
+  // Frictionless, weightless copies of the materials for the expansion stages.
+  SystemSpec spec = phase_spec(s, walls);
+  for (auto& m : spec.materials) m.friction = 0.0;
+  spec.run.gravity = Vec3::Zero();
+  spec.run.local_damping = 0.7;
+  spec.run.max_overlap_ratio = 0.5;
+  const double growth_per_stage = 1.05;
+  const int stages = static_cast<int>(std::ceil(std::log(f.initial_multiplier) /
+                                                std::log(growth_per_stage)));
+  double factor = 1.0;
+  for (int k = 1; k <= std::max(stages, 1); ++k) {
+    const double next = std::min(f.initial_multiplier, std::pow(growth_per_stage, k));
+    const double m = next / factor;
+    factor = next;
+    for (auto& sp : spheres) sp.radius *= m;
+    spec.particles = to_particles(spheres, f.material, 0);
+    Engine e(spec);
+    // Cycle until the stage's overlaps have relaxed (or a generous cap of simulated time).
+    for (int c = 0; c < 50; ++c) {
+      advance_counted(e, 20 * e.time_step_s(), rep);
+      if (e.max_overlap_ratio() < 0.01) break;
+    }
+    summary.fill_time_s += e.time_s();
+    spheres = spheres_of(e);
+    rep.maybe(e, SiloPhase::kFill, k, stages, 0.0);
+  }
+  // Exact final radii (the stages' products carry rounding): grains keep their drawn sizes.
+  SystemSpec final_spec = phase_spec(s, walls);
+  final_spec.particles = to_particles(spheres, f.material, 0);
+  for (std::size_t i = 0; i < final_spec.particles.size(); ++i)
+    final_spec.particles[i].radius = radii[i];
+  return Engine(final_spec);
+}
+
+// Pluviation: grains rained from a slab at the top of the silo (or from a spout), a batch each
+// time the previous batch has fallen out of the slab, until the count is reached.
+Engine fill_pluviation(const SiloScenario& s, const std::vector<WallSpec>& walls,
+                       SiloRunSummary& summary, Rng& rng, Reporter& rep) {
+  const FillSpec& f = s.silo.fill;
+  const auto& g = s.silo.geometry;
+  double scale = 1.0;
+  const auto radii = draw_radii(f, g.radius_m, scale, rng);
+  const double rmax = f.radius_max_m;
+  const double slab_top = g.floor_z_m + g.height_m - rmax;
+  const double slab_bottom = slab_top - 6.0 * rmax;
+  const double spout = f.spout_radius_m > 0.0 ? f.spout_radius_m : g.radius_m;
+  const double rho = find_material(s.system, f.material).density;
+  SystemSpec spec = phase_spec(s, walls);
+  Engine e(spec);
+  std::size_t next = 0;
+  const double fall_speed = 1.0;  // initial downward speed of a batch [m/s]
+  double batch_interval = (slab_top - slab_bottom) / fall_speed;
+  if (f.rain_rate_kg_s > 0.0) {
+    const double slab_mass = 0.25 * rho * std::numbers::pi * spout * spout * (slab_top - slab_bottom);
+    batch_interval = std::max(batch_interval, slab_mass / f.rain_rate_kg_s);
+  }
+  while (next < radii.size()) {
+    std::vector<PlacedSphere> in_slab;
+    for (const auto& sp : spheres_of(e))
+      if (sp.position.z() > slab_bottom - 2 * rmax) in_slab.push_back(sp);
+    // Aim at a quarter of the slab filled per batch: dense enough, and placement stays cheap.
+    const double slab_volume = std::numbers::pi * spout * spout * (slab_top - slab_bottom);
+    std::vector<double> batch;
+    double vol = 0.0;
+    while (next + batch.size() < radii.size() && vol < 0.25 * slab_volume) {
+      const double r = radii[next + batch.size()];
+      batch.push_back(r);
+      vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    }
+    auto placed = place_random_in_cylinder(spout, slab_bottom, slab_top, batch, in_slab, rng, 50);
+    auto particles = to_particles(placed, f.material, static_cast<std::int64_t>(next));
+    for (auto& p : particles) p.velocity = Vec3(0.0, 0.0, -fall_speed);
+    next += batch.size();  // grains that found no room are skipped, not retried forever
+    e.add_particles(particles);
+    advance_counted(e, batch_interval, rep);
+    rep.maybe(e, SiloPhase::kFill, static_cast<double>(next), static_cast<double>(radii.size()),
+              0.0);
+  }
+  summary.particles_generated = e.particle_count();
+  summary.fill_time_s = e.time_s();
+  return e;
+}
+
+double bed_top(const Engine& e) {
+  const auto& ps = e.particles();
+  double top = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    top = std::max(top, ps.position[i].z() + ps.radius[i]);
+  return top;
+}
+
+// Bulk porosity under the bed's mean height, from a coarse column grid of grain tops.
+double bed_porosity(const Engine& e, double R) {
+  const auto& ps = e.particles();
+  const int n = 24;
+  std::vector<double> top(n * n, 0.0);
+  double solid = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const auto& p = ps.position[i];
+    const int ix = std::clamp(static_cast<int>((p.x() + R) / (2 * R) * n), 0, n - 1);
+    const int iy = std::clamp(static_cast<int>((p.y() + R) / (2 * R) * n), 0, n - 1);
+    top[iy * n + ix] = std::max(top[iy * n + ix], p.z() + ps.radius[i]);
+    solid += 4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[i], 3);
+  }
+  double sum = 0.0;
+  int count = 0;
+  for (int iy = 0; iy < n; ++iy)
+    for (int ix = 0; ix < n; ++ix) {
+      const double x = -R + (ix + 0.5) * 2 * R / n, y = -R + (iy + 0.5) * 2 * R / n;
+      if (x * x + y * y > R * R) continue;
+      sum += top[iy * n + ix];
+      ++count;
+    }
+  const double mean_height = count ? sum / count : 0.0;
+  const double bulk = std::numbers::pi * R * R * mean_height;
+  return bulk > 0 ? 1.0 - solid / bulk : 0.0;
+}
+
+// Grains resting on the rim may overhang the hole; only centres a radius inside it count.
+bool material_over_gates(const Engine& e, const io::SiloGeometry& g) {
+  const auto& ps = e.particles();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (const auto& gate : g.gates)
+      if (gate_contains(gate, ps.position[i].x(), ps.position[i].y(), ps.radius[i])) return true;
+  return false;
+}
+
+}  // namespace
+
+SiloRunSummary run_silo(const SiloScenario& s, io::SnapshotWriter& writer,
+                        const SiloRunOptions& options) {
+  SiloRunSummary summary;
+  Reporter rep(options);
+  Rng rng(s.silo.fill.seed);
+  const auto& g = s.silo.geometry;
+  const auto walls = silo_walls(s, g.floor_z_m + g.height_m + 4.0 * s.silo.fill.radius_max_m);
+
+  Engine e = s.silo.fill.method == FillSpec::Method::kPluviation
+                 ? fill_pluviation(s, walls, summary, rng, rep)
+                 : fill_radius_expansion(s, walls, summary, rng, rep);
+  if (options.threads > 0) e.set_threads(options.threads);
+
+  // Settling with gravity and friction, PFC local damping on, until the mechanical ratio falls
+  // below the threshold (thesis: 1e-3).
+  const SettleSpec& st = s.silo.settle;
+  e.set_local_damping(st.local_damping);
+  const double t_settle0 = e.time_s();
+  const std::int64_t step_settle0 = e.step_index();
+  const double chunk = std::max(0.01, 50 * e.time_step_s());
+  bool settled = false;
+  while (e.time_s() - t_settle0 < st.max_time_s) {
+    advance_counted(e, chunk, rep);
+    writer.append_history(e.history_sample());
+    const double ke_per = e.energy().kinetic_j / std::max<std::size_t>(1, e.particle_count());
+    const bool mr_ok = e.mechanical_ratio() <= st.mechanical_ratio;
+    const bool ke_ok = st.kinetic_energy_per_particle_j > 0.0 &&
+                       ke_per <= st.kinetic_energy_per_particle_j;
+    rep.maybe(e, SiloPhase::kSettle, e.time_s() - t_settle0, st.max_time_s, 0.0);
+    // Early in the fall the ratio is meaningless (no contacts yet): require some time first.
+    if ((mr_ok || ke_ok) && e.time_s() - t_settle0 > 0.2) {
+      settled = true;
+      break;
+    }
+  }
+  summary.settled = settled;
+  summary.settle_time_s = e.time_s() - t_settle0;
+  summary.settle_steps = e.step_index() - step_settle0;
+  summary.settled_mechanical_ratio = e.mechanical_ratio();
+  summary.bed_height_m = bed_top(e);
+  summary.bed_porosity = bed_porosity(e, g.radius_m);
+  summary.initial_mass_kg = e.total_mass_kg();
+
+  // Discharge: dynamics without local damping; gates open at their times; grains that fall
+  // below the floor leave the silo.
+  const DischargeSpec& ds = s.silo.discharge;
+  e.set_local_damping(0.0);
+  const double t_open = e.time_s();
+  const double removed0 = e.removed_mass_kg();
+  const double exit_z = g.floor_z_m - 4.0 * s.silo.fill.radius_max_m;
+  std::vector<bool> opened(g.gates.size(), false);
+  auto discharged = [&] { return e.removed_mass_kg() - removed0; };
+  auto frame = [&](double t) {
+    io::Frame fr = e.frame();
+    fr.time_s = t;
+    fr.discharged_mass_kg = discharged();
+    writer.write_frame(fr);
+    ++summary.frames;
+  };
+  auto sample = [&](double t) {
+    io::HistorySample h = e.history_sample();
+    h.time_s = t;
+    h.mass_inside_kg = e.total_mass_kg();
+    writer.append_history(h);
+  };
+  frame(0.0);
+  std::size_t next_time = 0, next_fraction = 0;
+  double next_every = ds.snapshot_every_s > 0 ? ds.snapshot_every_s : 1e300;
+  double last_exit_t = 0.0;
+  const double sample_dt = std::max(0.01, 10 * e.time_step_s());
+  double t = 0.0;
+  // Flow rate from the middle of the discharge (20 % to 60 % gone), where Beverloo applies.
+  double t20 = -1, t60 = -1;
+  summary.end = DischargeEnd::kMaxTime;
+  while (t < ds.max_time_s) {
+    for (std::size_t k = 0; k < g.gates.size(); ++k)
+      if (!opened[k] && t >= g.gates[k].open_time_s) {
+        e.set_floor_hole_open(1, k, true);
+        opened[k] = true;
+      }
+    const double before = discharged();
+    advance_counted(e, sample_dt, rep);
+    t = e.time_s() - t_open;
+    e.remove_particles_below(exit_z);
+    const double out = discharged();
+    if (out > before) last_exit_t = t;
+    const double fraction = summary.initial_mass_kg > 0 ? out / summary.initial_mass_kg : 0.0;
+    if (t20 < 0 && fraction >= 0.2) t20 = t;
+    if (t60 < 0 && fraction >= 0.6) t60 = t;
+    sample(t);
+    bool snap = false;
+    while (next_time < ds.snapshot_times_s.size() && t >= ds.snapshot_times_s[next_time]) {
+      ++next_time;
+      snap = true;
+    }
+    while (next_fraction < ds.snapshot_mass_fractions.size() &&
+           fraction >= ds.snapshot_mass_fractions[next_fraction]) {
+      ++next_fraction;
+      snap = true;
+    }
+    if (t >= next_every) {
+      snap = true;
+      while (next_every <= t) next_every += ds.snapshot_every_s;
+    }
+    if (snap) frame(t);
+    rep.maybe(e, SiloPhase::kDischarge, t, ds.max_time_s, fraction);
+    if (e.particle_count() == 0) {
+      summary.end = DischargeEnd::kEmptied;
+      break;
+    }
+    if (fraction >= ds.stop_mass_fraction) {
+      summary.end = DischargeEnd::kStopFraction;
+      break;
+    }
+    const bool all_open = std::all_of(opened.begin(), opened.end(), [](bool b) { return b; });
+    if (all_open && t - last_exit_t >= ds.jam_time_s) {
+      summary.end = material_over_gates(e, g) ? DischargeEnd::kJammed : DischargeEnd::kStalled;
+      break;
+    }
+  }
+  if (summary.frames == 0 || e.time_s() - t_open > 0) frame(t);
+  writer.flush();
+  summary.discharge_time_s = t;
+  summary.discharged_mass_kg = discharged();
+  if (t20 >= 0 && t60 > t20)
+    summary.mean_flow_rate_kg_s = 0.4 * summary.initial_mass_kg / (t60 - t20);
+  else if (t > 0)
+    summary.mean_flow_rate_kg_s = summary.discharged_mass_kg / t;
+  summary.total_steps = e.step_index();
+  summary.wall_time_s = rep.wall_time();
+  rep.maybe(e, SiloPhase::kDone, t, ds.max_time_s,
+            summary.initial_mass_kg > 0 ? summary.discharged_mass_kg / summary.initial_mass_kg : 0,
+            true);
+  const double left = summary.initial_mass_kg - summary.discharged_mass_kg;
+  summary.message = fmt::format(
+      "{}: {} after {:.3g} s; {:.4g} kg of {:.4g} kg discharged, {:.4g} kg left{}", s.name,
+      to_string(summary.end), t, summary.discharged_mass_kg, summary.initial_mass_kg, left,
+      summary.end == DischargeEnd::kJammed ? " above the gate (arching: widen the gate)" : "");
+  return summary;
+}
+
+}  // namespace silosense::dem

@@ -1,0 +1,139 @@
+#include "silosense/dem/wall.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace silosense::dem {
+namespace {
+
+// Closest point to x on segment [a, b].
+Vec3 closest_on_segment(const Vec3& x, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + t * ab;
+}
+
+}  // namespace
+
+PreparedWall::PreparedWall(const WallSpec& spec, std::size_t index, io::Problems& problems) {
+  const std::string where = fmt::format("wall[{}]{}", index, spec.name.empty() ? "" : " (" + spec.name + ")");
+  if (const auto* plane = std::get_if<PlaneWall>(&spec.geometry)) {
+    kind_ = Kind::kPlane;
+    point_ = plane->point;
+    const double len = plane->normal.norm();
+    if (!(len > 0.0) || !std::isfinite(len)) {
+      problems.add(where + ".normal must be a non-zero vector");
+    } else {
+      normal_ = plane->normal / len;
+    }
+  } else if (const auto* poly = std::get_if<PolygonWall>(&spec.geometry)) {
+    kind_ = Kind::kPolygon;
+    vertices_ = poly->vertices;
+    const std::size_t n = vertices_.size();
+    if (n < 3) {
+      problems.add(fmt::format("{}.vertices has {} points; a polygon needs at least 3", where, n));
+      return;
+    }
+    // Newell's normal: robust for any planar polygon.
+    Vec3 nrm = Vec3::Zero();
+    Vec3 centroid = Vec3::Zero();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3& a = vertices_[k];
+      const Vec3& b = vertices_[(k + 1) % n];
+      nrm += a.cross(b);
+      centroid += a;
+    }
+    centroid /= static_cast<double>(n);
+    if (!(nrm.norm() > 0.0)) {
+      problems.add(where + ".vertices are collinear; the polygon has no area");
+      return;
+    }
+    normal_ = nrm.normalized();
+    point_ = centroid;
+    double size = 0.0;
+    for (const Vec3& v : vertices_) size = std::max(size, (v - centroid).norm());
+    for (std::size_t k = 0; k < n; ++k) {
+      if (std::abs((vertices_[k] - centroid).dot(normal_)) > 1e-9 * size) {
+        problems.add(fmt::format("{}.vertices[{}] is off the polygon's plane; polygons must be planar",
+                                 where, k));
+      }
+      const Vec3 edge = vertices_[(k + 1) % n] - vertices_[k];
+      const Vec3 out = edge.cross(normal_).normalized();
+      edge_normals_.push_back(out);
+      if ((vertices_[(k + 2) % n] - vertices_[k]).dot(out) > 1e-12 * size) {
+        problems.add(fmt::format("{}.vertices: the polygon is not convex at vertex {}", where,
+                                 (k + 1) % n));
+      }
+    }
+  } else {
+    kind_ = Kind::kCylinder;
+    cylinder_ = std::get<CylinderWall>(spec.geometry);
+    if (!(cylinder_.radius > 0.0)) problems.add(where + ".radius must be > 0");
+    if (!(cylinder_.z_max > cylinder_.z_min)) problems.add(where + ".z_max must be > z_min");
+  }
+}
+
+WallProximity PreparedWall::proximity(const Vec3& x, double slack) const {
+  WallProximity out;
+  switch (kind_) {
+    case Kind::kPlane:
+      out.near = true;
+      out.distance = (x - point_).dot(normal_);
+      out.normal = normal_;
+      return out;
+    case Kind::kPolygon: {
+      const double height = (x - point_).dot(normal_);
+      const Vec3 q = x - height * normal_;
+      bool inside = true;
+      for (std::size_t k = 0; k < vertices_.size(); ++k) {
+        if ((q - vertices_[k]).dot(edge_normals_[k]) > 0.0) inside = false;
+      }
+      Vec3 c = q;
+      if (!inside) {
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < vertices_.size(); ++k) {
+          const Vec3 p = closest_on_segment(q, vertices_[k], vertices_[(k + 1) % vertices_.size()]);
+          const double d2 = (q - p).squaredNorm();
+          if (d2 < best) {
+            best = d2;
+            c = p;
+          }
+        }
+      }
+      const Vec3 d = x - c;
+      out.near = true;
+      out.distance = d.norm();
+      out.normal = out.distance > 0.0 ? Vec3(d / out.distance) : normal_;
+      return out;
+    }
+    case Kind::kCylinder: {
+      if (x.z() < cylinder_.z_min - slack || x.z() > cylinder_.z_max + slack) return out;
+      const Vec3 radial(x.x() - cylinder_.center_x, x.y() - cylinder_.center_y, 0.0);
+      const double rho = radial.norm();
+      out.near = true;
+      out.distance = cylinder_.radius - rho;
+      out.normal = rho > 0.0 ? Vec3(-radial / rho) : Vec3::UnitX();
+      return out;
+    }
+  }
+  return out;
+}
+
+std::vector<Vec3> PreparedWall::extent_points() const {
+  switch (kind_) {
+    case Kind::kPlane:
+      return {};
+    case Kind::kPolygon:
+      return vertices_;
+    case Kind::kCylinder: {
+      const auto& c = cylinder_;
+      return {Vec3(c.center_x - c.radius, c.center_y - c.radius, c.z_min),
+              Vec3(c.center_x + c.radius, c.center_y + c.radius, c.z_max)};
+    }
+  }
+  return {};
+}
+
+}  // namespace silosense::dem

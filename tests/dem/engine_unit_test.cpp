@@ -1,0 +1,172 @@
+// Engine API: input validation, time-step guard, history across rebuilds, walls, removal.
+#include <gmock/gmock.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "dem_test_util.h"
+#include "silosense/io/errors.h"
+
+namespace silosense::dem {
+namespace {
+
+using testing::linear_material;
+using testing::sphere;
+using ::testing::HasSubstr;
+
+std::string input_error_text(const SystemSpec& spec) {
+  try {
+    Engine e(spec);
+  } catch (const io::InputError& err) {
+    return err.what();
+  }
+  return "";
+}
+
+SystemSpec one_sphere_on_floor() {
+  SystemSpec spec;
+  spec.materials = {linear_material("m", 1e5, 0.3, 0.5)};
+  spec.particles = {sphere({0, 0, 0.01}, {0, 0, 0}, 0.01, "m")};
+  spec.walls = {testing::plane({0, 0, 0}, {0, 0, 1}, "m", "floor")};
+  return spec;
+}
+
+TEST(EngineInput, TimeStepAboveStableIsAnInputErrorNamingBoth) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.run.time_step_s = 1e-3;
+  Engine probe(one_sphere_on_floor());
+  const double stable = probe.critical_time_step_s();
+  // m = 2500 * 4/3 pi 1e-6 = 0.01047 kg, k_max = series(1e5, 1e5) = 5e4 N/m.
+  EXPECT_NEAR(stable, std::sqrt(testing::sphere_mass(0.01, 2500.0) / 5e4), 1e-12);
+  const std::string text = input_error_text(spec);
+  EXPECT_THAT(text, HasSubstr("run.time_step_s = 0.001 s"));
+  EXPECT_THAT(text, HasSubstr(fmt::format("{:.6g} s", stable)));
+}
+
+TEST(EngineInput, AutoStepIsSafetyTimesStable) {
+  Engine e(one_sphere_on_floor());
+  EXPECT_DOUBLE_EQ(e.time_step_s(), 0.2 * e.critical_time_step_s());
+}
+
+TEST(EngineInput, ReportsEveryProblemTogether) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.materials[0].kn = -1.0;
+  spec.particles.push_back(sphere({1, 0, 0}, {0, 0, 0}, 0.01, "cheese"));
+  spec.walls.push_back(testing::plane({0, 0, 0}, {0, 0, 0}, "m"));
+  const std::string text = input_error_text(spec);
+  EXPECT_THAT(text, HasSubstr("material.m.kn = -1 is out of range"));
+  EXPECT_THAT(text, HasSubstr("particle[1].material = \"cheese\" is not defined; known: m"));
+  EXPECT_THAT(text, HasSubstr("wall[1].normal must be a non-zero vector"));
+}
+
+TEST(EngineInput, UnknownModelListsTheRegisteredOnes) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.run.contact_model = "hertz";
+  EXPECT_THAT(input_error_text(spec),
+              HasSubstr("run.contact_model = \"hertz\" is not a contact model; valid: linear_pfc, "
+                        "hertz_mindlin, linear_pfc+rolling_epsd, hertz_mindlin+rolling_epsd"));
+}
+
+TEST(EngineInput, RejectsNonConvexPolygon) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.walls.push_back({"bad", PolygonWall{{{0, 0, 0}, {1, 0, 0}, {0.2, 0.2, 0}, {0, 1, 0}}}, "m", {}});
+  EXPECT_THAT(input_error_text(spec), HasSubstr("not convex"));
+}
+
+// A sphere sliding with a loaded shear spring gives the same trajectory whether the neighbour
+// lists are rebuilt every few steps (tiny skin, re-sort every rebuild) or never (large skin):
+// the history is carried over by particle ids.
+TEST(ContactHistory, SurvivesRebuildsAndResorting) {
+  auto run = [](double skin_ratio, int resort) {
+    SystemSpec spec;
+    spec.materials = {linear_material("m", 1e5, 0.1, 0.8)};
+    spec.particles = {sphere({0, 0, 0.0099}, {0.05, 0, 0}, 0.01, "m"),
+                      sphere({0.0, 0.0, 0.0298}, {0.02, 0.01, 0}, 0.01, "m"),
+                      sphere({0.5, 0, 0.0099}, {-0.05, 0, 0}, 0.01, "m")};
+    spec.walls = {testing::plane({0, 0, 0}, {0, 0, 1}, "m")};
+    spec.run.neighbor_skin_ratio = skin_ratio;
+    spec.run.resort_every_rebuilds = resort;
+    spec.run.time_step_s = 2e-5;
+    Engine e(spec);
+    for (int k = 0; k < 20000; ++k) e.step();
+    return std::make_pair(e.frame(), e.neighbor_rebuilds());
+  };
+  const auto [often, rebuilds_often] = run(0.002, 1);
+  const auto [never, rebuilds_never] = run(200.0, 0);
+  EXPECT_GT(rebuilds_often, 100u);
+  EXPECT_EQ(rebuilds_never, 0u);
+  ASSERT_EQ(often.size(), never.size());
+  for (std::size_t k = 0; k < never.size(); ++k) {
+    // Frames list particles in storage order; match them by id.
+    std::size_t m = 0;
+    while (often.id[m] != never.id[k]) ++m;
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(often.position[m][d], never.position[k][d], 1e-12);
+      EXPECT_NEAR(often.angular_velocity[m][d], never.angular_velocity[k][d], 1e-9);
+    }
+  }
+}
+
+TEST(Walls, RemovalAtTimeReleasesParticles) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.walls[0].remove_at_s = 0.05;
+  spec.run.time_step_s = 1e-5;
+  Engine e(spec);
+  e.advance(0.049);
+  EXPECT_TRUE(e.wall_active(0));
+  EXPECT_NEAR(e.particles().position[0].z(), 0.01, 1e-4);
+  e.advance(0.051);
+  EXPECT_FALSE(e.wall_active(0));
+  // Free fall from rest for 0.05 s: v = -g t, z drops by g t^2 / 2 = 12.3 mm.
+  EXPECT_NEAR(e.particles().velocity[0].z(), -9.81 * 0.05, 2e-3);
+  EXPECT_NEAR(e.particles().position[0].z(), 0.01 - 0.5 * 9.81 * 0.05 * 0.05, 2e-4);
+}
+
+TEST(Walls, RemoveByName) {
+  Engine e(one_sphere_on_floor());
+  e.remove_wall("floor");
+  EXPECT_FALSE(e.wall_active(0));
+  EXPECT_THROW(e.remove_wall("roof"), io::InputError);
+}
+
+TEST(Walls, PolygonAndCylinderHoldASphere) {
+  SystemSpec spec;
+  spec.materials = {linear_material("m", 1e5, 0.5, 0.5)};
+  spec.particles = {sphere({0.05, 0, 0.012}, {0.5, 0, 0}, 0.01, "m")};
+  spec.walls = {{"floor", PolygonWall{{{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}}}, "m", {}},
+                {"shell", CylinderWall{0, 0, 0.08, -0.1, 0.1}, "m", {}}};
+  spec.run.local_damping = 0.7;
+  Engine e(spec);
+  e.advance(1.0);
+  const Vec3 x = e.particles().position[0];
+  EXPECT_NEAR(x.z(), 0.01, 2e-4);
+  EXPECT_LT(std::hypot(x.x(), x.y()), 0.07 + 1e-4);
+  EXPECT_LT(e.mechanical_ratio(), 1e-2);
+}
+
+TEST(Particles, RemovalBelowAFloorKeepsTheRestAndCountsMass) {
+  SystemSpec spec;
+  spec.materials = {linear_material("m", 1e5, 0.3)};
+  for (int k = 0; k < 5; ++k) spec.particles.push_back(sphere({0.03 * k, 0, -0.02 * k}, {0, 0, 0}, 0.01, "m"));
+  Engine e(spec);
+  EXPECT_EQ(e.remove_particles_below(-0.03), 3u);
+  EXPECT_EQ(e.particle_count(), 2u);
+  EXPECT_NEAR(e.removed_mass_kg(), 3 * testing::sphere_mass(0.01, 2500.0), 1e-15);
+  const io::Frame f = e.frame();
+  EXPECT_EQ(f.id, (std::vector<std::int64_t>{0, 1}));
+}
+
+TEST(Guards, OverlapLimitStopsTheRunWithTheSetting) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.particles[0].velocity = Vec3(0, 0, -20.0);
+  spec.run.guard_every_steps = 1;
+  Engine e(spec);
+  try {
+    e.advance(0.01);
+    FAIL() << "no guard tripped";
+  } catch (const io::RuntimeFailure& err) {
+    EXPECT_THAT(std::string(err.what()), HasSubstr("run.max_overlap_ratio"));
+  }
+}
+
+}  // namespace
+}  // namespace silosense::dem
