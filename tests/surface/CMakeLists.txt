@@ -2,3 +2,7 @@ silosense_test(surface_verification_tests
   SOURCES test_tin_volume.cpp test_lattice_volume.cpp
   LIBS silosense::surface
   LABEL verification)
+silosense_test(surface_unit_tests
+  SOURCES test_sensors.cpp test_bad_input.cpp test_surface_file.cpp
+  LIBS silosense::surface
+  LABEL unit)

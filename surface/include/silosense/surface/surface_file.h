@@ -1,0 +1,43 @@
+#pragma once
+// The surface file (HDF5; layout in docs/surface.md): per frame the height grid with its origin
+// and spacing, NaN outside the wall, the reference volume, the silo radius and the scenario name.
+// Written by `silosense volume -o`, read by optimize/ and `silosense sensors`.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "silosense/io/height_field.h"
+#include "silosense/surface/frame_volume.h"
+
+namespace silosense::surface {
+
+inline constexpr const char* kSurfaceFormat = "silosense-surfaces";
+inline constexpr int kSurfaceVersion = 1;
+
+class SurfaceWriter {
+ public:
+  // Truncates `path`. Throws io::RuntimeFailure when the file cannot be written.
+  SurfaceWriter(const std::string& path, const std::string& scenario_name,
+                const std::string& source_run);
+  ~SurfaceWriter();
+  SurfaceWriter(const SurfaceWriter&) = delete;
+  SurfaceWriter& operator=(const SurfaceWriter&) = delete;
+
+  // Appends /frames/NNNNNN and flushes, so a killed run leaves every written frame readable.
+  void write_frame(const io::HeightField& field, const FrameVolume& volume);
+  std::size_t frame_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Every frame of a surface file, in order. Throws io::InputError naming the file and the
+// missing or malformed item when it is not a surface file.
+std::vector<io::HeightField> read_surface_file(const std::string& path);
+
+// True when `path` is an HDF5 file whose root says format = kSurfaceFormat (so commands can take
+// either a run file or a surface file).
+bool is_surface_file(const std::string& path);
+
+}  // namespace silosense::surface
