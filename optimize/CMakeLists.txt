@@ -5,10 +5,15 @@ silosense_module(optimize
     src/estimator.cpp
     src/field_transform.cpp
     src/heuristics.cpp
+    src/json_value.cpp
     src/layout.cpp
+    src/layout_file.cpp
     src/objective.cpp
     src/pod_basis.cpp
     src/reading.cpp
+    src/run_settings.cpp
+    src/scenario_set.cpp
     src/search.cpp
-  DEPS silosense::io Eigen3::Eigen
+    src/sensor_sampler.cpp
+  DEPS silosense::io silosense::surface Eigen3::Eigen
   PRIVATE_DEPS NLopt::nlopt fmt::fmt)

@@ -2,7 +2,7 @@ if(NOT TARGET silosense_optimize)
   return()
 endif()
 silosense_test(optimize_unit_tests
-  SOURCES test_geometry.cpp test_layout.cpp test_objective.cpp
+  SOURCES test_geometry.cpp test_layout.cpp test_layout_file.cpp test_objective.cpp
   LIBS silosense::optimize fmt::fmt
   LABEL unit)
 # White-box: the geometry helpers are private to the module.
@@ -11,3 +11,8 @@ silosense_test(optimize_verification_tests
   SOURCES test_estimator_verification.cpp test_search_verification.cpp
   LIBS silosense::optimize fmt::fmt
   LABEL verification)
+silosense_test(optimize_regression_tests
+  SOURCES test_search_performance.cpp
+  LIBS silosense::optimize fmt::fmt
+  LABEL regression
+  TIMEOUT 120)

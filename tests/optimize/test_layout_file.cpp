@@ -1,0 +1,98 @@
+// layouts.json round trip, command-line value parsers, and the surface/ sensor bridge.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "silosense/optimize/heuristics.h"
+#include "silosense/optimize/layout_file.h"
+#include "silosense/optimize/run_settings.h"
+#include "silosense/optimize/sensor_sampler.h"
+#include "synthetic_fields.h"
+
+namespace silosense::optimize {
+namespace {
+
+using testing::kRadius;
+
+TEST(LayoutFile, RoundTripKeepsSensorsAndNames) {
+  std::vector<LayoutReport> reports;
+  for (const Layout& l : {one_sixth_d_pair(kRadius), thesis_eighteen_point(kRadius)}) {
+    LayoutReport r;
+    r.layout = l;
+    reports.push_back(r);
+  }
+  const Objective obj({testing::make_field(testing::cone(0.5, 0.2), "c", 40)},
+                      testing::bilinear_sampler(), {});
+  reports[0].train = obj.evaluate(reports[0].layout);
+  reports[0].evaluations = 12;
+  const std::string json = layouts_to_json({"0.1", "mean", "max", "current", 1, 0, "direct-l", "bobyqa"},
+                                           reports, true);
+  const std::vector<Layout> back = parse_layouts_json(json, "mem");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].name, "1/6D-pair");
+  ASSERT_EQ(back[1].size(), 18u);
+  for (std::size_t i = 0; i < 18; ++i) {
+    EXPECT_NEAR(back[1].sensors[i].x_m(), reports[1].layout.sensors[i].x_m(), 1e-9);
+    EXPECT_NEAR(back[1].sensors[i].y_m(), reports[1].layout.sensors[i].y_m(), 1e-9);
+  }
+}
+
+TEST(LayoutFile, HandWrittenCartesianAndErrorsNameTheKey) {
+  const std::string ok = R"({"format": "silosense-layouts", "version": 1, "layouts": [
+      {"silo_radius_m": 0.8, "sensors": [{"x_m": 0.3, "y_m": -0.4}]}]})";
+  EXPECT_NEAR(parse_layouts_json(ok, "mem")[0].sensors[0].r_m, 0.5, 1e-12);
+  const std::string outside = R"({"format": "silosense-layouts", "version": 1, "layouts": [
+      {"silo_radius_m": 0.8, "sensors": [{"r_m": 0.9, "theta_deg": 0}]}]})";
+  try {
+    parse_layouts_json(outside, "l.json");
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("l.json: layouts[0]: sensor 0"), std::string::npos) << e.what();
+  }
+  const std::string missing = R"({"format": "silosense-layouts", "version": 1, "layouts": [
+      {"silo_radius_m": 0.8, "sensors": [{"r_m": 0.5}]}]})";
+  EXPECT_THROW(parse_layouts_json(missing, "m"), io::InputError);
+  EXPECT_THROW(parse_layouts_json("{\"format\": 3", "bad"), io::InputError);
+  EXPECT_THROW(parse_layouts_json(R"({"format": "other", "layouts": []})", "o"), io::InputError);
+}
+
+TEST(RunSettings, ParsersAcceptTheDocumentedFormsOnly) {
+  EXPECT_EQ(parse_sensor_range("3"), (std::pair<int, int>{3, 3}));
+  EXPECT_EQ(parse_sensor_range("1-4"), (std::pair<int, int>{1, 4}));
+  for (const char* bad : {"0", "4-1", "a", "1-", ""}) EXPECT_THROW(parse_sensor_range(bad), io::InputError) << bad;
+  const ForbiddenZone z = parse_forbidden_zone("0.1,-0.2,0.05");
+  EXPECT_DOUBLE_EQ(z.y_m, -0.2);
+  EXPECT_THROW(parse_forbidden_zone("0,0"), io::InputError);
+  EXPECT_THROW(parse_forbidden_zone("0,0,-1"), io::InputError);
+}
+
+TEST(RunSettings, CheckCollectsEveryProblem) {
+  RunSettings s;
+  s.estimator = "median";
+  s.objective = "worst";
+  s.sensor = "sonar9";
+  const io::Problems p = s.check();
+  EXPECT_EQ(p.size(), 4u);  // no files, estimator, objective, sensor
+}
+
+// The bridge reads what surface/'s laser reads: on a plane, the plane's height; noise is the
+// same for the same (snapshot, position) and differs between positions.
+TEST(SensorSampler, LaserOnAPlaneAndReproducibleNoise) {
+  const io::HeightField f = testing::make_field(testing::tilted_plane(0.5, 0.2, 0.3), "p", 80);
+  surface::SensorSpec laser;
+  const HeightSampler exact = make_sensor_sampler(laser);
+  EXPECT_NEAR(exact(f, 0.2, -0.1), 0.5 + 0.2 * (0.2 * std::cos(0.3) - 0.1 * std::sin(0.3)), 1e-9);
+  laser.noise.sigma_m = 0.01;
+  laser.noise.seed = 5;
+  const HeightSampler noisy = make_sensor_sampler(laser);
+  EXPECT_EQ(noisy(f, 0.2, -0.1), noisy(f, 0.2, -0.1));
+  EXPECT_NE(noisy(f, 0.2, -0.1), exact(f, 0.2, -0.1));
+  // Noise of a different position is a different draw.
+  const double d1 = noisy(f, 0.2, -0.1) - exact(f, 0.2, -0.1);
+  const double d2 = noisy(f, -0.3, 0.1) - exact(f, -0.3, 0.1);
+  EXPECT_NE(d1, d2);
+}
+
+}  // namespace
+}  // namespace silosense::optimize
