@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "floor_proximity.h"
+
 namespace silosense::dem {
 namespace {
 
@@ -67,6 +69,17 @@ PreparedWall::PreparedWall(const WallSpec& spec, std::size_t index, io::Problems
                                  (k + 1) % n));
       }
     }
+  } else if (const auto* floor = std::get_if<FloorWall>(&spec.geometry)) {
+    kind_ = Kind::kFloor;
+    floor_ = *floor;
+    hole_open_.assign(floor_.holes.size(), 0);
+    normal_ = Vec3::UnitZ();
+    point_ = Vec3(0.0, 0.0, floor_.z);
+    for (std::size_t k = 0; k < floor_.holes.size(); ++k) {
+      const FloorHole& h = floor_.holes[k];
+      if (h.circle ? !(h.radius > 0.0) : h.polygon.size() < 3)
+        problems.add(fmt::format("{}.holes[{}] needs a positive radius or at least 3 points", where, k));
+    }
   } else {
     kind_ = Kind::kCylinder;
     cylinder_ = std::get<CylinderWall>(spec.geometry);
@@ -108,6 +121,8 @@ WallProximity PreparedWall::proximity(const Vec3& x, double slack) const {
       out.normal = out.distance > 0.0 ? Vec3(d / out.distance) : normal_;
       return out;
     }
+    case Kind::kFloor:
+      return floor_proximity(floor_, hole_open_, x);
     case Kind::kCylinder: {
       if (x.z() < cylinder_.z_min - slack || x.z() > cylinder_.z_max + slack) return out;
       const Vec3 radial(x.x() - cylinder_.center_x, x.y() - cylinder_.center_y, 0.0);
@@ -124,6 +139,7 @@ WallProximity PreparedWall::proximity(const Vec3& x, double slack) const {
 std::vector<Vec3> PreparedWall::extent_points() const {
   switch (kind_) {
     case Kind::kPlane:
+    case Kind::kFloor:
       return {};
     case Kind::kPolygon:
       return vertices_;
@@ -134,6 +150,10 @@ std::vector<Vec3> PreparedWall::extent_points() const {
     }
   }
   return {};
+}
+
+void PreparedWall::set_hole_open(std::size_t hole, bool open) {
+  if (hole < hole_open_.size()) hole_open_[hole] = open ? 1 : 0;
 }
 
 }  // namespace silosense::dem

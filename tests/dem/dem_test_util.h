@@ -1,12 +1,19 @@
 #pragma once
 // Small builders for DEM tests: materials, spheres, walls, and a collision recorder.
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
 #include "silosense/dem/engine.h"
 
 namespace silosense::dem::testing {
+
+// Prints a measured value beside its reference, so that `ctest -V` shows the figures.
+inline void report(const std::string& what, double measured, double reference) {
+  std::printf("[ measured ] %s: %.6g (reference %.6g, rel. error %.3g %%)\n", what.c_str(), measured,
+              reference, 100.0 * (measured / reference - 1.0));
+}
 
 inline Material linear_material(std::string name, double kn, double damping, double friction = 0.0,
                                 double density = 2500.0) {

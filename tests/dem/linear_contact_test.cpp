@@ -67,6 +67,8 @@ TEST_P(LinearRestitution, ParticleParticle) {
   ASSERT_TRUE(rec.complete());
   const auto& p = e.particles();
   const double v_rel = (p.velocity[1] - p.velocity[0]).x();
+  testing::report("pp duration [s]", rec.duration(), ref.duration);
+  testing::report("pp restitution", v_rel / (2.0 * v0), ref.restitution);
   EXPECT_NEAR(rec.duration() / ref.duration, 1.0, 0.005) << "beta " << c.beta;
   EXPECT_NEAR(v_rel / (2.0 * v0) / ref.restitution, 1.0, 0.005) << "beta " << c.beta;
 }
@@ -88,6 +90,8 @@ TEST_P(LinearRestitution, ParticleWall) {
   auto gap = [](const Engine& en) { return en.particles().position[0].z() - en.particles().radius[0]; };
   const auto rec = testing::record_collision(e, gap, 100000);
   ASSERT_TRUE(rec.complete());
+  testing::report("pw duration [s]", rec.duration(), ref.duration);
+  testing::report("pw restitution", e.particles().velocity[0].z() / v0, ref.restitution);
   EXPECT_NEAR(rec.duration() / ref.duration, 1.0, 0.005) << "beta " << c.beta;
   EXPECT_NEAR(e.particles().velocity[0].z() / v0 / ref.restitution, 1.0, 0.005) << "beta " << c.beta;
 }

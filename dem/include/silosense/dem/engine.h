@@ -55,6 +55,14 @@ class Engine {
   double removed_mass_kg() const;
   double total_mass_kg() const;
 
+  // Adds grains during a run (pluviation). Ids must be new; the energy guard's reference is reset
+  // because the grains bring energy in.
+  void add_particles(const std::vector<ParticleSpec>& particles);
+  // PFC local damping coefficient in [0, 1): on while settling, off during discharge.
+  void set_local_damping(double alpha);
+  // Opens or closes hole `hole` of the floor wall `wall` (a silo gate).
+  void set_floor_hole_open(std::size_t wall, std::size_t hole, bool open);
+
   std::size_t wall_count() const;
   bool wall_active(std::size_t index) const;
   void remove_wall(std::size_t index);

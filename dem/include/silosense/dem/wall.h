@@ -4,6 +4,7 @@
 //  - PlaneWall: a half-space boundary; particles live on the side its normal points to.
 //  - PolygonWall: a finite, planar, convex polygon (floor pieces, gates), touched from both sides.
 //  - CylinderWall: a vertical cylinder shell touched from the inside, for z in [z_min, z_max].
+#include <array>
 #include <optional>
 #include <string>
 #include <variant>
@@ -31,7 +32,23 @@ struct CylinderWall {
   double z_max = 0.0;
 };
 
-using WallGeometry = std::variant<PlaneWall, PolygonWall, CylinderWall>;
+// A silo floor: the plane z = z with holes (the gates), each closed until it is opened. One wall
+// rather than pieces tiled around the gates: tiles share edges, and a grain on a seam would feel
+// both. Touched from both sides (a thin plate).
+struct FloorHole {
+  bool circle = false;
+  std::vector<std::array<double, 2>> polygon;  // convex, counter-clockwise (x, y)
+  double center_x = 0.0;                       // circle
+  double center_y = 0.0;
+  double radius = 0.0;
+};
+
+struct FloorWall {
+  double z = 0.0;
+  std::vector<FloorHole> holes;
+};
+
+using WallGeometry = std::variant<PlaneWall, PolygonWall, CylinderWall, FloorWall>;
 
 struct WallSpec {
   std::string name;
@@ -57,15 +74,21 @@ class PreparedWall {
   WallProximity proximity(const Vec3& x, double slack = 0.0) const;
   // Corners of the wall's extent, for the default domain; none for an infinite plane.
   std::vector<Vec3> extent_points() const;
+  // Floor walls: open or close hole k. Opening only moves the wall away from particles, so
+  // neighbour lists built before stay valid.
+  void set_hole_open(std::size_t hole, bool open);
+  std::size_t hole_count() const { return floor_.holes.size(); }
 
  private:
-  enum class Kind { kPlane, kPolygon, kCylinder };
+  enum class Kind { kPlane, kPolygon, kCylinder, kFloor };
   Kind kind_ = Kind::kPlane;
   Vec3 point_ = Vec3::Zero();
   Vec3 normal_ = Vec3::UnitZ();
   std::vector<Vec3> vertices_;
   std::vector<Vec3> edge_normals_;  // in the polygon plane, pointing outwards
   CylinderWall cylinder_;
+  FloorWall floor_;
+  std::vector<char> hole_open_;
 };
 
 }  // namespace silosense::dem

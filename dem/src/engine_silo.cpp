@@ -1,0 +1,71 @@
+// Engine operations a silo run needs between steps: adding grains (pluviation), switching local
+// damping between settling and discharge, and opening gates in the floor.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "engine_impl.h"
+
+namespace silosense::dem {
+
+void Engine::add_particles(const std::vector<ParticleSpec>& particles) {
+  if (particles.empty()) return;
+  EngineState& s = impl_->s;
+  ParticleStore& p = s.particles;
+  io::Problems problems;
+  std::set<std::int64_t> ids(p.id.begin(), p.id.end());
+  const std::size_t first = p.size();
+  p.resize(first + particles.size());
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const ParticleSpec& q = particles[k];
+    const std::size_t i = first + k;
+    std::int32_t mat = -1;
+    for (std::size_t m = 0; m < s.materials.size(); ++m)
+      if (s.materials[m].name == q.material) mat = static_cast<std::int32_t>(m);
+    if (mat < 0 || !(q.radius > 0.0) || q.id < 0 || !ids.insert(q.id).second) {
+      problems.add(fmt::format("added particle {} (id {}): unknown material \"{}\", radius {} or "
+                               "id not new",
+                               k, q.id, q.material, q.radius));
+      continue;
+    }
+    const double mass = s.materials[static_cast<std::size_t>(mat)].density * 4.0 / 3.0 *
+                        std::numbers::pi * q.radius * q.radius * q.radius;
+    p.position[i] = q.position;
+    p.velocity[i] = q.velocity;
+    p.angular_velocity[i] = q.angular_velocity;
+    p.velocity_pred[i] = q.velocity;
+    p.angular_velocity_pred[i] = q.angular_velocity;
+    p.force[i] = mass * s.gravity;
+    p.torque[i].setZero();
+    p.radius[i] = q.radius;
+    p.inv_mass[i] = 1.0 / mass;
+    p.inv_inertia[i] = 1.0 / (0.4 * mass * q.radius * q.radius);
+    p.material[i] = mat;
+    p.id[i] = q.id;
+  }
+  problems.throw_if_any();
+  impl_->rebuild();
+  impl_->compute_forces();
+  const EnergyBudget e = energy();
+  s.energy_start = e.total_j();
+  const double height = std::abs((s.domain_max - s.domain_min).dot(s.gravity.normalized()));
+  s.energy_scale = e.kinetic_j + e.elastic_j +
+                   (s.gravity.norm() > 0.0 ? total_mass_kg() * s.gravity.norm() * height : 0.0);
+}
+
+void Engine::set_local_damping(double alpha) {
+  if (!(alpha >= 0.0 && alpha < 1.0))
+    throw io::InputError(fmt::format("local damping {} must be in [0, 1)", alpha));
+  impl_->s.run.local_damping = alpha;
+}
+
+void Engine::set_floor_hole_open(std::size_t wall, std::size_t hole, bool open) {
+  EngineState& s = impl_->s;
+  if (wall >= s.walls.size() || hole >= s.walls[wall].hole_count())
+    throw io::RuntimeFailure(fmt::format("internal: no hole {} in wall {}", hole, wall));
+  s.walls[wall].set_hole_open(hole, open);
+}
+
+}  // namespace silosense::dem

@@ -1,0 +1,112 @@
+// Many-body checks: energy conservation of an elastic frictionless gas in a box, and results
+// identical bit for bit for 1 and 2 threads.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "dem_test_util.h"
+
+namespace silosense::dem {
+namespace {
+
+using testing::linear_material;
+using testing::sphere;
+
+// n^3 spheres of radius r on a lattice of spacing a inside a closed box of six planes.
+SystemSpec box_of_spheres(int n, double r, double a, double speed, const Material& m,
+                          unsigned seed) {
+  SystemSpec spec;
+  spec.materials = {m};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double half = 0.5 * n * a;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      for (int k = 0; k < n; ++k) {
+        const Vec3 x(-half + (i + 0.5) * a, -half + (j + 0.5) * a, -half + (k + 0.5) * a);
+        spec.particles.push_back(sphere(x, speed * Vec3(u(rng), u(rng), u(rng)), r, m.name));
+      }
+    }
+  }
+  for (int d = 0; d < 3; ++d) {
+    for (double s : {-1.0, 1.0}) {
+      Vec3 p = Vec3::Zero(), nrm = Vec3::Zero();
+      p[d] = s * half;
+      nrm[d] = -s;
+      spec.walls.push_back(testing::plane(p, nrm, m.name));
+    }
+  }
+  spec.run.gravity = Vec3::Zero();
+  spec.run.threads = 1;
+  return spec;
+}
+
+// Reference: with no damping and no friction the contact forces are conservative, and velocity
+// Verlet (symplectic) keeps kinetic + elastic energy within a bounded oscillation. Tolerance
+// 0.1 % of the initial energy over the whole run (issue 3), sampled every 500 steps.
+double max_energy_drift(long steps, long* contacts_seen) {
+  const Material m = linear_material("elastic", 1e5, 0.0, 0.0);
+  SystemSpec spec = box_of_spheres(10, 0.01, 0.03, 1.0, m, 7);
+  spec.run.time_step_safety = 0.05;  // about 60 steps per particle-particle contact
+  Engine e(spec);
+  const double e0 = e.energy().total_j();
+  double drift = 0.0;
+  *contacts_seen = 0;
+  for (long k = 0; k < steps; ++k) {
+    e.step();
+    if (k % 500 == 0) {
+      drift = std::max(drift, std::abs(e.energy().total_j() / e0 - 1.0));
+      *contacts_seen += static_cast<long>(e.contact_count());
+    }
+  }
+  return std::max(drift, std::abs(e.energy().total_j() / e0 - 1.0));
+}
+
+TEST(EnergyConservation, ThousandSpheresTenThousandSteps) {
+  long contacts = 0;
+  const double drift = max_energy_drift(10000, &contacts);
+  testing::report("energy drift, 1,000 spheres, 10,000 steps", drift, 1e-3);
+  EXPECT_GT(contacts, 20);
+  EXPECT_LT(drift, 1e-3);
+}
+
+TEST(EnergyConservation, ThousandSpheresHundredThousandSteps) {
+  long contacts = 0;
+  const double drift = max_energy_drift(100000, &contacts);
+  testing::report("energy drift, 1,000 spheres, 100,000 steps", drift, 1e-3);
+  EXPECT_GT(contacts, 200);
+  EXPECT_LT(drift, 1e-3);
+}
+
+// Reference: the force pass writes one slot per contact and gathers per particle in list order,
+// so the thread count cannot change a single bit. 2,000 spheres settle under gravity with
+// friction, damping and rolling resistance; positions must be equal (EXPECT_EQ on doubles).
+TEST(Determinism, SettlingIsIdenticalForOneAndTwoThreads) {
+  Material m = linear_material("grain", 1e5, 0.3, 0.5);
+  m.rolling_friction = 0.05;
+  m.rolling_damping = 0.3;
+  SystemSpec spec = box_of_spheres(13, 0.01, 0.021, 0.2, m, 11);  // 2,197 spheres
+  spec.run.gravity = Vec3(0, 0, -9.81);
+  spec.run.contact_model = "linear_pfc+rolling_epsd";
+  auto run = [&](int threads) {
+    SystemSpec s = spec;
+    s.run.threads = threads;
+    Engine e(s);
+    for (int k = 0; k < 1500; ++k) e.step();
+    EXPECT_GT(e.neighbor_rebuilds(), 2u);
+    EXPECT_GT(e.contact_count(), 2000u);
+    return e.frame();
+  };
+  const io::Frame one = run(1);
+  const io::Frame two = run(2);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    differing += one.id[i] != two.id[i] || one.position[i] != two.position[i] ||
+                 one.angular_velocity[i] != two.angular_velocity[i];
+  }
+  EXPECT_EQ(differing, 0u);
+}
+
+}  // namespace
+}  // namespace silosense::dem
