@@ -105,6 +105,10 @@ class Problem {
       best_value_ = penalised;
       best_x_.assign(x, x + dims());
     }
+    if (penalised < run_best_value_) {
+      run_best_value_ = penalised;
+      run_best_x_.assign(x, x + dims());
+    }
     if (options_.callback && evaluations_ % kCallbackEvery == 0) {
       stop_ = stop_ || !options_.callback({k_, phase_, evaluations_, best_value_});
     }
@@ -120,6 +124,8 @@ class Problem {
   // Runs one NLopt phase from x; keeps the best point seen in any phase.
   std::string run(nlopt::opt& opt, std::vector<double> x) {
     opt.set_min_objective(&Problem::thunk, this);
+    run_best_value_ = std::numeric_limits<double>::infinity();
+    run_best_x_.clear();
     double f = 0.0;
     try {
       return result_name(opt.optimize(x, f));
@@ -150,6 +156,8 @@ class Problem {
   int evaluations_ = 0;
   double best_value_ = std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
+  double run_best_value_ = std::numeric_limits<double>::infinity();
+  std::vector<double> run_best_x_;  // best of the last run() only
 
  private:
   const Objective& objective_;
@@ -223,6 +231,9 @@ io::Problems SearchOptions::check(double silo_radius_m, const std::string& where
   if (global == GlobalAlgorithm::kNone && local == LocalAlgorithm::kNone) {
     p.add(fmt::format("{}: global and local algorithm are both 'none'; nothing would search", where));
   }
+  if (global_restarts < 1) {
+    p.add(fmt::format("{}: global_restarts = {} must be at least 1", where, global_restarts));
+  }
   if (global_evaluations_per_dim < 1) {
     p.add(fmt::format("{}: global_evaluations_per_dim = {} must be at least 1", where,
                       global_evaluations_per_dim));
@@ -278,31 +289,37 @@ SearchSummary search_layout(const Objective& objective, int sensors, const Searc
   summary.sensors = sensors;
   summary.global_algorithm = algorithm_name(options.global);
   summary.local_algorithm = algorithm_name(options.local);
-  // NLopt's stochastic algorithms draw from one global generator: seed it per k.
-  nlopt::srand(options.seed + static_cast<unsigned long>(sensors));
-
+  std::vector<std::vector<double>> starts;
   if (options.global != GlobalAlgorithm::kNone) {
     const nlopt::algorithm algo = options.global == GlobalAlgorithm::kDirectL ? nlopt::GN_DIRECT_L
                                   : options.global == GlobalAlgorithm::kCrs2  ? nlopt::GN_CRS2_LM
                                   : options.global == GlobalAlgorithm::kIsres ? nlopt::GN_ISRES
                                                                               : nlopt::G_MLSL_LDS;
-    nlopt::opt opt(algo, n);
-    problem.set_bounds(opt, false);
-    opt.set_maxeval(options.global_evaluations_per_dim * static_cast<int>(n));
-    nlopt::opt inner(local_nlopt(options.local), n);  // MLSL's local searches
-    if (algo == nlopt::G_MLSL_LDS) {
-      inner.set_xtol_rel(options.tolerance);
-      inner.set_maxeval(options.local_evaluations);
-      opt.set_local_optimizer(inner);
-    }
+    // DIRECT-L and MLSL on a low-discrepancy sequence are deterministic: one run is enough.
+    const bool stochastic = algo == nlopt::GN_CRS2_LM || algo == nlopt::GN_ISRES;
+    const int runs = stochastic ? options.global_restarts : 1;
     problem.phase_ = "global";
-    std::vector<double> mid(n, 0.5);
-    summary.termination = problem.run(opt, mid);
+    for (int run = 0; run < runs && !problem.stop_; ++run) {
+      // NLopt's stochastic algorithms draw from one process-wide generator: seed every run.
+      nlopt::srand(options.seed * 1000003UL + static_cast<unsigned long>(sensors) * 101UL +
+                   static_cast<unsigned long>(run));
+      nlopt::opt opt(algo, n);
+      problem.set_bounds(opt, false);
+      opt.set_maxeval(options.global_evaluations_per_dim * static_cast<int>(n));
+      nlopt::opt inner(local_nlopt(options.local), n);  // MLSL's local searches
+      if (algo == nlopt::G_MLSL_LDS) {
+        inner.set_xtol_rel(options.tolerance);
+        inner.set_maxeval(options.local_evaluations);
+        opt.set_local_optimizer(inner);
+      }
+      const double before = problem.best_value_;
+      const std::string why = problem.run(opt, std::vector<double>(n, 0.5));
+      if (problem.best_value_ < before || summary.termination.empty()) summary.termination = why;
+      if (!problem.run_best_x_.empty()) starts.push_back(problem.run_best_x_);
+    }
   }
 
   if (options.local != LocalAlgorithm::kNone && !problem.stop_) {
-    std::vector<std::vector<double>> starts;
-    if (!problem.best_x_.empty()) starts.push_back(problem.best_x_);
     if (options.start_from_heuristics) {
       for (const Layout& l : heuristic_starts(objective.silo_radius_m(), sensors)) {
         starts.push_back(problem.encode(l));

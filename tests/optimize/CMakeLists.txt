@@ -16,3 +16,11 @@ silosense_test(optimize_regression_tests
   LIBS silosense::optimize fmt::fmt
   LABEL regression
   TIMEOUT 120)
+# End to end through the built binary (bin/silosense); surface files written with surface/.
+silosense_test(optimize_cli_tests
+  SOURCES test_cli.cpp
+  LIBS silosense::optimize silosense::surface fmt::fmt
+  LABEL regression
+  TIMEOUT 300)
+target_include_directories(optimize_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/apps)
+add_dependencies(optimize_cli_tests silosense)

@@ -30,11 +30,14 @@ using SearchCallback = std::function<bool(const SearchProgress&)>;
 struct SearchOptions {
   int min_sensors = 1;
   int max_sensors = 4;
-  GlobalAlgorithm global = GlobalAlgorithm::kDirectL;
+  // CRS2 by default: on the non-smooth max-error landscape it found the lowest errors in our
+  // comparison (docs/optimize.md); DIRECT-L and MLSL-LDS are deterministic alternatives.
+  GlobalAlgorithm global = GlobalAlgorithm::kCrs2;
   LocalAlgorithm local = LocalAlgorithm::kBobyqa;
-  int global_evaluations_per_dim = 300;  // global budget = this x (2k - fixed angles)
-  int local_evaluations = 400;           // per local start
-  int random_starts = 4;                 // local polishes from random feasible layouts
+  int global_restarts = 4;                // independent runs of a stochastic global algorithm
+  int global_evaluations_per_dim = 1000;  // budget of one global run = this x dimensions
+  int local_evaluations = 400;            // per local start
+  int random_starts = 8;                  // local polishes from random feasible layouts
   bool start_from_heuristics = true;     // also polish the k-sensor heuristics (1/6 D, ring)
   std::uint64_t seed = 1;
   double tolerance = 1e-7;               // relative tolerance on the parameters, local phase
