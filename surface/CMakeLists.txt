@@ -6,3 +6,9 @@ silosense_module(surface
   DEPS silosense::io Eigen3::Eigen
   PRIVATE_DEPS CGAL::CGAL fmt::fmt ${HDF5_C_LIBRARIES})
 target_include_directories(silosense_surface SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+
+if(SILOSENSE_BUILD_BENCH AND TARGET benchmark::benchmark)
+  add_executable(surface_bench bench/surface_bench.cpp)
+  target_link_libraries(surface_bench PRIVATE silosense::surface benchmark::benchmark)
+  silosense_warnings(surface_bench)
+endif()

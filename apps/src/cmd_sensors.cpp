@@ -1,11 +1,182 @@
+// silosense sensors: simulated readings of level sensors per frame, from a run file (exact rays
+// on the spheres) or a surface file (the height grid the optimizer sees).
+#include <fmt/core.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
 #include "command.h"
+#include "silosense/io/errors.h"
+#include "silosense/io/snapshot_file.h"
+#include "silosense/surface/particle_bed.h"
+#include "silosense/surface/sensors.h"
+#include "silosense/surface/surface_file.h"
 
 namespace silosense::app {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+struct SensorsArgs {
+  std::string input;
+  std::vector<std::string> at;
+  std::string type = "laser";
+  double footprint_m = 0.05;
+  double mount_height_m = 0.0;
+  double half_angle_deg = 5.0;
+  double sigma_m = 0.0;
+  double bias_m = 0.0;
+  std::uint64_t seed = 0;
+  bool json = false;
+};
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<int>(c));
+      continue;
+    }
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double default_mount) {
+  io::Problems problems;
+  std::vector<surface::SensorSpec> specs;
+  const surface::SensorType type = surface::parse_sensor_type(a.type);
+  if (a.at.empty()) problems.add("--at: give at least one sensor position as r,theta (m, degrees)");
+  for (std::size_t k = 0; k < a.at.size(); ++k) {
+    const std::string& text = a.at[k];
+    const auto comma = text.find(',');
+    double r = NAN, theta = NAN;
+    try {
+      if (comma == std::string::npos) throw std::invalid_argument("no comma");
+      std::size_t used = 0;
+      r = std::stod(text.substr(0, comma), &used);
+      theta = std::stod(text.substr(comma + 1), &used);
+      if (comma + 1 + used != text.size()) throw std::invalid_argument("trailing text");
+    } catch (const std::exception&) {
+      problems.add(fmt::format("--at '{}': expected r,theta in metres and degrees, e.g. "
+                               "--at 0.5,30", text));
+      continue;
+    }
+    surface::SensorSpec s = surface::SensorSpec::at_polar(type, r, theta * kDegree);
+    s.footprint_radius_m = a.footprint_m;
+    s.mount_height_m = a.mount_height_m > 0.0 ? a.mount_height_m : default_mount;
+    s.beam_half_angle_rad = a.half_angle_deg * kDegree;
+    s.noise = {a.sigma_m, a.bias_m, a.seed + k};  // each sensor its own noise stream
+    s.validate(fmt::format("sensor {} (--at {})", k, text), problems);
+    specs.push_back(s);
+  }
+  problems.throw_if_any();
+  return specs;
+}
+
+struct FrameReadings {
+  std::string name;
+  double time_s = 0.0;
+  double reference_volume_m3 = NAN;
+  std::vector<surface::Reading> readings;
+};
+
+void print(const SensorsArgs& a, const std::vector<surface::SensorSpec>& specs,
+           const std::vector<FrameReadings>& frames, const char* source) {
+  if (a.json) {
+    fmt::print("{{\"input\": {}, \"source\": {}, \"type\": {}, \"sensors\": [", quoted(a.input),
+               quoted(source), quoted(a.type));
+    for (std::size_t k = 0; k < specs.size(); ++k)
+      fmt::print("{}{{\"x_m\": {}, \"y_m\": {}, \"seed\": {}}}", k ? ", " : "",
+                 number(specs[k].x_m), number(specs[k].y_m), specs[k].noise.seed);
+    fmt::print("],\n\"frames\": [");
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      fmt::print("{}\n  {{\"frame\": {}, \"time_s\": {}, \"reference_volume_m3\": {}, "
+                 "\"readings\": [", f ? "," : "", quoted(frames[f].name), number(frames[f].time_s),
+                 number(frames[f].reference_volume_m3));
+      for (std::size_t k = 0; k < frames[f].readings.size(); ++k) {
+        const surface::Reading& r = frames[f].readings[k];
+        fmt::print("{}{{\"level_m\": {}, \"true_level_m\": {}, \"echo_x_m\": {}, \"echo_y_m\": {}, "
+                   "\"echo_height_m\": {}, \"valid\": {}}}", k ? ", " : "", number(r.level_m),
+                   number(r.true_level_m), number(r.echo_x_m), number(r.echo_y_m),
+                   number(r.echo_height_m), r.valid ? "true" : "false");
+      }
+      fmt::print("]}}");
+    }
+    fmt::print("\n]}}\n");
+    return;
+  }
+  fmt::print("{}: {} {} sensor(s), readings in m above the floor ({})\n", a.input, specs.size(),
+             a.type, source);
+  fmt::print("{:>8} {:>9}", "frame", "time_s");
+  for (const std::string& at : a.at) fmt::print(" {:>14}", at);
+  fmt::print("\n");
+  for (const FrameReadings& f : frames) {
+    fmt::print("{:>8} {:>9.4f}", f.name, f.time_s);
+    for (const surface::Reading& r : f.readings)
+      fmt::print(" {:>14}", r.valid ? fmt::format("{:.5f}", r.level_m) : "-");
+    fmt::print("\n");
+  }
+}
+
+int run_sensors(const SensorsArgs& a) {
+  std::vector<FrameReadings> frames;
+  if (surface::is_surface_file(a.input)) {
+    const std::vector<io::HeightField> fields = surface::read_surface_file(a.input);
+    if (surface::parse_sensor_type(a.type) == surface::SensorType::kRadar && !(a.mount_height_m > 0.0))
+      throw io::InputError(fmt::format("{} is a surface file, which does not know the silo "
+                                       "height: give the radar's --mount-height", a.input));
+    const auto specs = parse_specs(a, a.mount_height_m);
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      frames.push_back({fields[i].frame_name, fields[i].time_s, fields[i].reference_volume_m3,
+                        surface::read_sensors(specs, fields[i], i)});
+    }
+    print(a, specs, frames, "surface file: height grid");
+    return kExitOk;
+  }
+  const io::SnapshotReader reader(a.input);
+  if (!reader.info().silo)
+    throw io::InputError(fmt::format("{}: no silo geometry (/silo); sensors need the wall", a.input));
+  const io::SiloGeometry& silo = *reader.info().silo;
+  const auto specs = parse_specs(a, silo.height_m);
+  for (std::size_t i = 0; i < reader.frame_count(); ++i) {
+    const surface::ParticleBed bed(reader.frame(i), silo);
+    frames.push_back({reader.frames()[i].name, bed.time_s(), NAN, surface::read_sensors(specs, bed, i)});
+  }
+  print(a, specs, frames, "run file: exact rays on the spheres");
+  return kExitOk;
+}
+
+}  // namespace
 
 void add_sensors_command(CLI::App& app, CommandAction& action) {
   auto* cmd = app.add_subcommand("sensors", "Simulated sensor readings over the frames of a run");
-  cmd->allow_extras();
-  cmd->callback([&action] { action = [] { return not_yet_available("sensors", "5"); }; });
+  auto args = std::make_shared<SensorsArgs>();
+  cmd->add_option("input", args->input, "Run file (RUN.h5) or surface file (SURFACES.h5)")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--at", args->at, "Sensor position r,theta (metres, degrees); repeat for more")
+      ->required();
+  cmd->add_option("--type", args->type, "laser, plumb-bob or radar (alias ultrasonic)")
+      ->capture_default_str();
+  cmd->add_option("--footprint", args->footprint_m, "Plumb-bob disc radius [m]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--mount-height", args->mount_height_m,
+                  "Radar antenna height above the floor [m] (default: the silo height)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--half-angle", args->half_angle_deg, "Radar beam half-angle [degrees]")
+      ->capture_default_str()->check(CLI::Range(0.0, 89.0));
+  cmd->add_option("--sigma", args->sigma_m, "Gaussian noise standard deviation [m]")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--bias", args->bias_m, "Constant bias added to every reading [m]");
+  cmd->add_option("--seed", args->seed, "Noise seed (sensor k uses seed + k, frame i draw i)");
+  cmd->add_flag("--json", args->json, "Machine-readable output on stdout");
+  cmd->callback([&action, args] { action = [args] { return run_sensors(*args); }; });
 }
 
 }  // namespace silosense::app

@@ -1,11 +1,153 @@
+// silosense volume: per frame the free surface and the reference volume of a run, optionally
+// written as a surface file (the optimizer's input) and as PLY meshes for ParaView.
+#include <fmt/core.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "command.h"
+#include "silosense/io/errors.h"
+#include "silosense/io/snapshot_file.h"
+#include "silosense/surface/frame_volume.h"
+#include "silosense/surface/mesh_export.h"
+#include "silosense/surface/surface_file.h"
 
 namespace silosense::app {
+namespace {
+
+struct VolumeArgs {
+  std::string run;
+  std::string output;
+  std::string mesh_dir;
+  bool json = false;
+  double spacing_m = 0.0;
+  double spacing_fraction = 0.5;
+  double smoothing_m = 0.0;
+  bool keep_in_flight = false;
+  bool ignore_outside = false;
+};
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<int>(c));
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string frame_json(const std::string& name, const surface::FrameVolume& v) {
+  return fmt::format(
+      "{{\"frame\": {}, \"time_s\": {}, \"tin_volume_m3\": {}, \"envelope_volume_m3\": {}, "
+      "\"smoothed_volume_m3\": {}, \"smoothing_scale_m\": {}, \"particle_volume_m3\": {}, "
+      "\"solid_volume_m3\": {}, \"porosity\": {}, \"measurement_spheres\": {}, "
+      "\"fill_fraction\": {}, \"surface_min_m\": {}, \"surface_max_m\": {}, "
+      "\"surface_mean_m\": {}, \"surface_std_m\": {}, \"particles_used\": {}, "
+      "\"particles_below_floor\": {}, \"particles_in_flight\": {}, \"particles_outside\": {}}}",
+      quoted(name), number(v.time_s), number(v.tin_volume_m3), number(v.envelope_volume_m3),
+      number(v.smoothed_volume_m3), number(v.smoothing_scale_m), number(v.particle_volume_m3),
+      number(v.solid_volume_m3), number(v.porosity), v.measurement_spheres,
+      number(v.fill_fraction), number(v.heights.min_m), number(v.heights.max_m),
+      number(v.heights.mean_m), number(v.heights.std_m), v.bed.used, v.bed.below_floor,
+      v.bed.in_flight, v.bed.outside_wall);
+}
+
+int run_volume(const VolumeArgs& a) {
+  const io::SnapshotReader reader(a.run);
+  const io::RunInfo& info = reader.info();
+  if (!info.silo) {
+    throw io::InputError(fmt::format("{}: no silo geometry (/silo); the volume inside the wall "
+                                     "needs the silo radius and floor height", a.run));
+  }
+  surface::VolumeOptions options;
+  options.grid.spacing_m = a.spacing_m;
+  options.grid.spacing_fraction = a.spacing_fraction;
+  options.smoothing_scale_m = a.smoothing_m;
+  options.bed.exclude_in_flight = !a.keep_in_flight;
+  options.bed.reject_outside = !a.ignore_outside;
+
+  std::unique_ptr<surface::SurfaceWriter> writer;
+  if (!a.output.empty())
+    writer = std::make_unique<surface::SurfaceWriter>(a.output, info.scenario_name, a.run);
+  if (!a.mesh_dir.empty()) std::filesystem::create_directories(a.mesh_dir);
+
+  if (a.json) {
+    fmt::print("{{\"run\": {}, \"scenario\": {}, \"silo_radius_m\": {}, \"silo_height_m\": {}, "
+               "\"frames\": [", quoted(a.run), quoted(info.scenario_name),
+               number(info.silo->radius_m), number(info.silo->height_m));
+  } else {
+    fmt::print("{}: scenario '{}', silo radius {:g} m, {} frames\n", a.run, info.scenario_name,
+               info.silo->radius_m, reader.frame_count());
+    fmt::print("{:>8} {:>9} {:>12} {:>12} {:>12} {:>8} {:>7} {:>8} {:>8} {:>8} {:>8}\n", "frame",
+               "time_s", "tin_m3", "envelope_m3", "particle_m3", "poros.", "fill_%", "min_m",
+               "max_m", "mean_m", "std_m");
+  }
+  for (std::size_t i = 0; i < reader.frame_count(); ++i) {
+    const std::string& name = reader.frames()[i].name;
+    surface::FrameSurface s;
+    try {
+      s = surface::analyse_frame(reader.frame(i), info, options);
+    } catch (const io::InputError& e) {
+      std::vector<std::string> lines;
+      for (const auto& p : e.problems()) lines.push_back(fmt::format("{} frame {}: {}", a.run, name, p));
+      throw io::InputError(lines);
+    }
+    s.field.frame_name = name;
+    const surface::FrameVolume& v = s.volume;
+    if (writer) writer->write_frame(s.field, v);
+    if (!a.mesh_dir.empty()) {
+      surface::write_ply((std::filesystem::path(a.mesh_dir) / fmt::format("frame_{}.ply", name)).string(),
+                         s.mesh, info.silo->floor_z_m);
+    }
+    if (a.json) {
+      fmt::print("{}\n  {}", i == 0 ? "" : ",", frame_json(name, v));
+    } else {
+      fmt::print("{:>8} {:>9.4f} {:>12.6g} {:>12.6g} {:>12.6g} {:>8.4f} {:>7.2f} {:>8.4f} {:>8.4f} "
+                 "{:>8.4f} {:>8.4f}\n", name, v.time_s, v.tin_volume_m3, v.envelope_volume_m3,
+                 v.particle_volume_m3, v.porosity, 100.0 * v.fill_fraction, v.heights.min_m,
+                 v.heights.max_m, v.heights.mean_m, v.heights.std_m);
+    }
+  }
+  if (a.json) fmt::print("\n]}}\n");
+  else if (writer) fmt::print("surface file: {} ({} frames)\n", a.output, writer->frame_count());
+  return kExitOk;
+}
+
+}  // namespace
 
 void add_volume_command(CLI::App& app, CommandAction& action) {
-  auto* cmd = app.add_subcommand("volume", "Free surface and reference volume of every frame of a run");
-  cmd->allow_extras();
-  cmd->callback([&action] { action = [] { return not_yet_available("volume", "5"); }; });
+  auto* cmd = app.add_subcommand(
+      "volume", "Free surface and reference volume of every frame of a run");
+  auto args = std::make_shared<VolumeArgs>();
+  cmd->add_option("run", args->run, "Run file written by `silosense simulate` (RUN.h5)")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output,
+                  "Write the height fields to this surface file (docs/surface.md)");
+  cmd->add_option("--mesh-dir", args->mesh_dir,
+                  "Write each frame's TIN as DIR/frame_NNNNNN.ply (ParaView, CloudCompare)");
+  cmd->add_flag("--json", args->json, "Machine-readable output on stdout");
+  cmd->add_option("--spacing", args->spacing_m, "Grid spacing [m] (default: a fraction of the "
+                  "smallest radius)")->check(CLI::PositiveNumber);
+  cmd->add_option("--spacing-fraction", args->spacing_fraction,
+                  "Grid spacing as a fraction of the smallest radius")
+      ->capture_default_str()->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--smoothing", args->smoothing_m,
+                  "Scale [m] of the smoothed-surface volume (default: one mean diameter)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--keep-in-flight", args->keep_in_flight,
+                "Count fast particles touching nothing as surface too");
+  cmd->add_flag("--ignore-outside", args->ignore_outside,
+                "Skip particles outside the wall instead of rejecting the frame");
+  cmd->callback([&action, args] { action = [args] { return run_volume(*args); }; });
 }
 
 }  // namespace silosense::app
