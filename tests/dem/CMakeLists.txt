@@ -4,3 +4,6 @@ silosense_test(dem_linear_tests SOURCES linear_contact_test.cpp LIBS silosense::
 silosense_test(dem_hertz_tests SOURCES hertz_chung_ooi_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_rolling_tests SOURCES rolling_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_many_body_tests SOURCES many_body_test.cpp LIBS silosense::dem LABEL verification)
+include(${CMAKE_CURRENT_SOURCE_DIR}/silo.cmake)
+silosense_test(dem_scenario_tests SOURCES scenario_drop_test.cpp LIBS silosense::dem silosense::io LABEL verification)
+target_compile_definitions(dem_scenario_tests PRIVATE DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
