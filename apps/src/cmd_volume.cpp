@@ -24,7 +24,7 @@ struct VolumeArgs {
   std::string mesh_dir;
   bool json = false;
   double spacing_m = 0.0;
-  double spacing_fraction = 0.5;
+  double spacing_fraction = 0.25;
   double smoothing_m = 0.0;
   bool keep_in_flight = false;
   bool ignore_outside = false;

@@ -48,7 +48,7 @@ MonteCarlo monte_carlo_envelope(const io::Frame& frame, double wall, int n) {
 TEST(LatticeVolume, HeightFieldVolumeMatchesMonteCarloEnvelope) {
   // An FCC lattice turned by 0.35 rad under a tilted top. Reference: Monte Carlo integral of the
   // envelope, 200,000 points (standard error printed, about 0.05 %). Tolerance 0.2 % (issue 5)
-  // at the default spacing, half the smallest radius.
+  // at the default spacing, a quarter of the smallest radius.
   const double wall = 0.15, r = 0.01;
   const io::Frame frame = test::fcc_bed(wall, r, 0.12, 0.15, 0.0, 1, 0.0, 0.35);
   const FrameSurface s = analyse_frame(frame, test::silo(wall));
@@ -63,11 +63,28 @@ TEST(LatticeVolume, HeightFieldVolumeMatchesMonteCarloEnvelope) {
   EXPECT_LT(env_err, 2e-3);
 }
 
+TEST(LatticeVolume, DisorderedBedMatchesMonteCarloEnvelope) {
+  // The lattice jittered by 0.3 r with radii 0.94-1.0 r: no alignment with the grid, as in a DEM
+  // bed. Reference: Monte Carlo with 1,000,000 points (standard error 0.03 %); the TIN's own
+  // bias here is about -0.13 % (facets cut the grain caps). Tolerance 0.2 %.
+  const double wall = 0.15, r = 0.01;
+  const io::Frame frame = test::fcc_bed(wall, r, 0.12, 0.15, 0.3, 9);
+  const FrameSurface s = analyse_frame(frame, test::silo(wall));
+  const MonteCarlo mc = monte_carlo_envelope(frame, wall, 1000000);
+  const double err = std::abs(s.volume.tin_volume_m3 - mc.volume) / mc.volume;
+  const double env_err = std::abs(s.volume.envelope_volume_m3 - mc.volume) / mc.volume;
+  std::printf("[ measured ] disordered bed: TIN error %.3f %%, stratified envelope error %.3f %% "
+              "(Monte Carlo standard error %.3f %%)\n", 100.0 * err, 100.0 * env_err,
+              100.0 * mc.standard_error / mc.volume);
+  EXPECT_LT(err, 2e-3);
+  EXPECT_LT(env_err, 2e-3);
+}
+
 TEST(LatticeVolume, GridAlignedLatticeIsTheTinWorstCase) {
-  // The same lattice aligned with the grid, whose spacing (r/2) divides the lattice period: nodes
+  // The same lattice aligned with the grid, whose spacing (r/4) divides the lattice period: nodes
   // land exactly on sphere rims, where the envelope has vertical tangents, and the TIN reads
-  // about 2 % low (1 % at r/4, 0.4 % at r/8). The stratified envelope integral does not alias:
-  // within 0.2 % of the Monte Carlo reference; the TIN within 3 %.
+  // about 1 % low (2 % at r/2, 0.4 % at r/8). The stratified envelope integral does not alias:
+  // within 0.2 % of the Monte Carlo reference; the TIN within 2 %.
   const double wall = 0.15, r = 0.01;
   const io::Frame frame = test::fcc_bed(wall, r, 0.12, 0.15);
   const FrameSurface s = analyse_frame(frame, test::silo(wall));
@@ -77,7 +94,7 @@ TEST(LatticeVolume, GridAlignedLatticeIsTheTinWorstCase) {
   std::printf("[ measured ] aligned lattice: TIN error %.3f %%, stratified envelope error %.3f %%\n",
               100.0 * err, 100.0 * env_err);
   EXPECT_LT(env_err, 2e-3);
-  EXPECT_LT(std::abs(err), 3e-2);
+  EXPECT_LT(std::abs(err), 2e-2);
 }
 
 TEST(LatticeVolume, HeightFieldNodesAreExactRayHits) {

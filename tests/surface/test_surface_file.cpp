@@ -77,7 +77,7 @@ TEST(SurfaceFile, PlyHasTheMeshCounts) {
 }
 
 TEST(Speed, HeightFieldOf50kParticlesUnderATenthOfASecond) {
-  // Issue 5: a 50,000-particle frame at the default spacing (half the smallest radius) in under
+  // Issue 5: a 50,000-particle frame at the default spacing (a quarter of the smallest radius) in under
   // 0.1 s on one core; best of three, to stay clear of a busy machine.
   const double wall = 0.3;
   io::Frame frame = test::fcc_bed(wall, 0.01, 1.2, 0.3, 0.3, 11);
