@@ -45,8 +45,12 @@ HistoryArchive save_history(const EngineState& s) {
   const auto& c = s.slots;
   const auto k = static_cast<std::size_t>(c.stride);
   const std::size_t block = k + 1;
-  if (c.overlap.size() != l.pair_slots() || l.pair_begin.size() != p.size() + 1) return a;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // Rows of the lists as they were built; particles appended since (add_particles) have none.
+  if (c.overlap.size() != l.pair_slots() || l.pair_begin.empty() || l.pair_begin.size() > p.size() + 1) {
+    return a;
+  }
+  const std::size_t rows = l.pair_begin.size() - 1;
+  for (std::size_t i = 0; i < rows; ++i) {
     for (std::uint32_t s_ = l.pair_begin[i]; s_ < l.pair_begin[i + 1]; ++s_) {
       if (c.overlap[s_] <= 0.0) continue;
       const std::int64_t a_id = p.id[i];
