@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 
 #include "silosense/dem/engine.h"
@@ -60,13 +61,17 @@ double rate(Engine& e, int threads, int steps) {
   e.set_threads(threads);
   const std::size_t rebuilds = e.neighbor_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (int k = 0; k < steps; ++k) e.step();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double r = static_cast<double>(e.particle_count()) * steps / s;
-  std::printf("threads %d: %d steps of %zu particles in %.2f s: %.3g particle-steps/s "
-              "(%zu list rebuilds, %zu contacts)\n",
-              threads, steps, e.particle_count(), s, r, e.neighbor_rebuilds() - rebuilds,
-              e.contact_count());
+  // CPU time of all threads: on a shared machine wall time also counts other people's jobs.
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double work = static_cast<double>(e.particle_count()) * steps;
+  const double r = work / s;
+  std::printf("threads %d: %d steps of %zu particles in %.2f s wall, %.2f s CPU: %.3g "
+              "particle-steps/s wall, %.3g per CPU-second (%zu list rebuilds, %zu contacts)\n",
+              threads, steps, e.particle_count(), s, cpu, r, work / cpu,
+              e.neighbor_rebuilds() - rebuilds, e.contact_count());
   return r;
 }
 
