@@ -305,7 +305,8 @@ void Engine::step() {
   const double dt = s.dt;
   const double half = 0.5 * dt;
   const double alpha = s.run.local_damping;
-  parallel_for(s.threads, p.size(), [&](std::size_t i) {
+  // Kick, drift and the largest displacement since the last list build, in one pass.
+  const double moved = parallel_max(s.threads, p.size(), [&](std::size_t i) {
     const Vec3 a = damped(p.force[i], p.velocity[i], alpha) * p.inv_mass[i];
     const Vec3 b = damped(p.torque[i], p.angular_velocity[i], alpha) * p.inv_inertia[i];
     p.velocity[i] += half * a;
@@ -313,17 +314,13 @@ void Engine::step() {
     p.position[i] += dt * p.velocity[i];
     p.velocity_pred[i] = p.velocity[i] + half * a;
     p.angular_velocity_pred[i] = p.angular_velocity[i] + half * b;
+    const double d2 = (p.position[i] - s.lists.position_at_build[i]).squaredNorm();
+    return d2 == d2 ? d2 : std::numeric_limits<double>::infinity();  // NaN forces a rebuild
   });
   ++s.step;
   s.time = static_cast<double>(s.step) * dt;
 
-  if (!rebuild) {
-    const double moved = parallel_max(s.threads, p.size(), [&](std::size_t i) {
-      return (p.position[i] - s.lists.position_at_build[i]).squaredNorm();
-    });
-    rebuild = !(moved <= 0.25 * s.skin * s.skin);  // NaN positions rebuild too (guards catch them)
-  }
-  if (rebuild) impl_->rebuild();
+  if (rebuild || moved > 0.25 * s.skin * s.skin) impl_->rebuild();
   impl_->compute_forces();
 
   parallel_for(s.threads, p.size(), [&](std::size_t i) {
