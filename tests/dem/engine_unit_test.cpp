@@ -170,3 +170,42 @@ TEST(Guards, OverlapLimitStopsTheRunWithTheSetting) {
 
 }  // namespace
 }  // namespace silosense::dem
+
+namespace silosense::dem {
+namespace {
+
+TEST(Guards, EscapeNamesTheDomainSetting) {
+  SystemSpec spec;
+  spec.materials = {linear_material("m", 1e5, 0.3)};
+  spec.particles = {sphere({0, 0, 0}, {10, 0, 0}, 0.01, "m")};
+  spec.run.gravity = Vec3::Zero();
+  spec.run.domain_min = Vec3(-0.1, -0.1, -0.1);
+  spec.run.domain_max = Vec3(0.1, 0.1, 0.1);
+  spec.run.time_step_s = 1e-4;
+  Engine e(spec);
+  try {
+    e.advance(0.05);
+    FAIL() << "no guard tripped";
+  } catch (const io::RuntimeFailure& err) {
+    EXPECT_THAT(std::string(err.what()), HasSubstr("escaped the domain"));
+    EXPECT_THAT(std::string(err.what()), HasSubstr("run.domain_min / run.domain_max"));
+  }
+}
+
+TEST(Statistics, RestingSphereHasSmallMechanicalRatioAndOneContact) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.run.local_damping = 0.7;
+  Engine e(spec);
+  EXPECT_TRUE(std::isinf(Engine(one_sphere_on_floor()).mechanical_ratio()));  // not yet touching
+  e.advance(0.2);
+  EXPECT_EQ(e.contact_count(), 1u);
+  EXPECT_LT(e.mechanical_ratio(), 1e-3);
+  // Overlap of a resting sphere: m g / k with k = series(1e5, 1e5).
+  EXPECT_NEAR(e.max_overlap_ratio(), testing::sphere_mass(0.01, 2500.0) * 9.81 / 5e4 / 0.01, 1e-6);
+  const io::HistorySample h = e.history_sample();
+  EXPECT_EQ(h.contacts, 1);
+  EXPECT_EQ(h.particles_inside, 1);
+}
+
+}  // namespace
+}  // namespace silosense::dem
