@@ -1,0 +1,8 @@
+# Tests that drive the built silosense binary (bin/silosense), so they depend on it.
+silosense_test(apps_import_inspect_test SOURCES test_import_inspect.cpp
+               LIBS silosense::io ZLIB::ZLIB LABEL unit)
+add_dependencies(apps_import_inspect_test silosense)
+# An outside reader (Debian's python3 with h5py) checks the documented file layout.
+silosense_test(apps_snapshot_h5py_test SOURCES test_snapshot_h5py.cpp
+               LIBS silosense::io ZLIB::ZLIB LABEL unit)
+add_dependencies(apps_snapshot_h5py_test silosense)
