@@ -10,6 +10,7 @@ silosense_module(optimize
     src/layout_file.cpp
     src/objective.cpp
     src/pod_basis.cpp
+    src/random_study.cpp
     src/reading.cpp
     src/run_settings.cpp
     src/scenario_set.cpp

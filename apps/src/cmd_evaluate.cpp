@@ -11,6 +11,7 @@
 #include "silosense/io/version.h"
 #include "silosense/optimize/heuristics.h"
 #include "silosense/optimize/layout_file.h"
+#include "silosense/optimize/random_study.h"
 #include "silosense/optimize/run_settings.h"
 
 namespace silosense::app {
@@ -28,16 +29,9 @@ struct EvaluateArgs {
   bool per_snapshot = false;
 };
 
-// Quantile q of sorted values (nearest rank).
-double quantile(const std::vector<double>& sorted, double q) {
-  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-  return sorted[std::min(sorted.size() - 1, i == 0 ? 0 : i - 1)];
-}
-
 struct RandomGroup {
   std::string name;
-  int sensors = 0;
-  std::vector<double> values;  // the chosen aggregate of each draw, sorted
+  optimize::RandomStudy study;
 };
 
 int run_evaluate(EvaluateArgs& a) {
@@ -74,14 +68,11 @@ int run_evaluate(EvaluateArgs& a) {
   };
   for (const std::string& name : a.layouts) {
     if (name.rfind("random:", 0) == 0) {
+      const int draws = static_cast<int>(optimize::heuristic_layouts(name, radius, 1, 1).size());
       for (int k = k_lo; k <= k_hi; ++k) {
-        RandomGroup g{fmt::format("{} (k={})", name, k), k, {}};
-        for (const auto& l : optimize::heuristic_layouts(name, radius, k, a.run.seed, constraints)) {
-          const optimize::LayoutReport r = judge(l);
-          g.values.push_back(held_out ? r.test->value : r.train->value);
-        }
-        std::sort(g.values.begin(), g.values.end());
-        groups.push_back(std::move(g));
+        groups.push_back({fmt::format("{} (k={})", name, k),
+                          optimize::random_layout_study(objective, k, draws, a.run.seed, constraints,
+                                                        prepared.test.fields)});
       }
     } else if (optimize::is_heuristic_name(name)) {
       for (const auto& l : optimize::heuristic_layouts(name, radius, 1, a.run.seed, constraints)) reports.push_back(judge(l));
@@ -100,11 +91,12 @@ int run_evaluate(EvaluateArgs& a) {
     std::string doc = optimize::layouts_to_json(h, reports, a.per_snapshot);
     std::vector<std::string> rows;
     for (const auto& g : groups) {
+      const auto& st = g.study;
       rows.push_back(fmt::format(
           "{{\"name\": \"{}\", \"sensor_count\": {}, \"draws\": {}, \"value_p5\": {:.10g}, "
           "\"value_median\": {:.10g}, \"value_p95\": {:.10g}, \"value_min\": {:.10g}, \"value_max\": {:.10g}}}",
-          g.name, g.sensors, g.values.size(), quantile(g.values, 0.05), quantile(g.values, 0.5),
-          quantile(g.values, 0.95), g.values.front(), g.values.back()));
+          g.name, st.sensors, st.values.size(), st.p5, st.median, st.p95, st.values.front(),
+          st.values.back()));
     }
     // Same document as layouts.json, with the random distributions appended.
     doc.resize(doc.rfind('}'));
@@ -114,20 +106,20 @@ int run_evaluate(EvaluateArgs& a) {
   fmt::print("{} |e| relative to {} volume, estimator {}, sensor {}, judged on {} ({} snapshots)\n",
              a.run.objective, a.run.scale, a.run.estimator, a.run.sensor, judged,
              held_out ? prepared.test.fields.size() : objective.size());
-  fmt::print("{:<16} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>11}\n", "layout", "k", "mean %", "rms %",
-             "max %", "p95 %", "bias %", "max %cap");
+  fmt::print("{:<16} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>11}\n", "layout", "k", "mean %",
+             "rms %", "max %", "p95 %", "bias %", "scatter %", "max %cap");
   for (const auto& r : reports) {
     const optimize::Evaluation& ev = held_out ? *r.test : *r.train;
-    fmt::print("{:<16} {:>3} {:9.3f} {:9.3f} {:9.3f} {:9.3f} {:+9.3f} {:11.3f}{}\n", r.layout.name,
-               r.layout.size(), 100 * ev.current.mean_abs, 100 * ev.current.rms,
+    fmt::print("{:<16} {:>3} {:9.3f} {:9.3f} {:9.3f} {:9.3f} {:+9.3f} {:9.3f} {:11.3f}{}\n",
+               r.layout.name, r.layout.size(), 100 * ev.current.mean_abs, 100 * ev.current.rms,
                100 * ev.current.max_abs, 100 * ev.current.p95, 100 * ev.current.bias,
-               100 * ev.capacity.max_abs, r.feasible ? "" : "  (infeasible)");
+               100 * ev.current.scatter, 100 * ev.capacity.max_abs, r.feasible ? "" : "  (infeasible)");
   }
   for (const auto& g : groups) {
+    const auto& st = g.study;
     fmt::print("{}: {} draws, {} |e| P5 {:.3f} %, median {:.3f} %, P95 {:.3f} % (best {:.3f} %, worst {:.3f} %)\n",
-               g.name, g.values.size(), a.run.objective, 100 * quantile(g.values, 0.05),
-               100 * quantile(g.values, 0.5), 100 * quantile(g.values, 0.95), 100 * g.values.front(),
-               100 * g.values.back());
+               g.name, st.values.size(), a.run.objective, 100 * st.p5, 100 * st.median, 100 * st.p95,
+               100 * st.values.front(), 100 * st.values.back());
   }
   return kExitOk;
 }
@@ -149,6 +141,7 @@ void add_evaluate_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--sensor", args->run.sensor, "Sensor model: laser, plumb-bob, radar")->capture_default_str();
   cmd->add_option("--footprint", args->run.footprint_radius_m, "Plumb-bob disc radius [m]")->capture_default_str();
   cmd->add_option("--beam-deg", args->run.beam_half_angle_deg, "Radar beam half-angle [deg]")->capture_default_str();
+  cmd->add_option("--mount-height", args->run.mount_height_m, "Radar mount height [m]; default the silo height");
   cmd->add_option("--noise-sigma", args->run.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
   cmd->add_option("--noise-bias", args->run.noise_bias_m, "Sensor bias [m]")->capture_default_str();
   cmd->add_option("--seed", args->run.seed, "Seed of noise and random layouts")->capture_default_str();

@@ -145,6 +145,7 @@ void add_optimize_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--sensor", args->run.sensor, "Sensor model: laser, plumb-bob, radar")->capture_default_str();
   cmd->add_option("--footprint", args->run.footprint_radius_m, "Plumb-bob disc radius [m]")->capture_default_str();
   cmd->add_option("--beam-deg", args->run.beam_half_angle_deg, "Radar beam half-angle [deg]")->capture_default_str();
+  cmd->add_option("--mount-height", args->run.mount_height_m, "Radar mount height [m]; default the silo height");
   cmd->add_option("--noise-sigma", args->run.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
   cmd->add_option("--noise-bias", args->run.noise_bias_m, "Sensor bias [m]")->capture_default_str();
   cmd->add_option("--seed", args->run.seed, "Seed of noise, random starts and stochastic searches")->capture_default_str();

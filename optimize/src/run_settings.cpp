@@ -118,6 +118,10 @@ PreparedRun prepare_run(const RunSettings& s) {
   }
   p.throw_if_any();
   const double height = s.silo_height_m > 0.0 ? s.silo_height_m : run.train.silo_height_m;
+  if (s.sensor == "radar" && s.mount_height_m <= 0.0 && height <= 0.0) {
+    throw io::InputError("--sensor radar needs its mount height: surface files do not carry the "
+                         "silo height, give --mount-height or --silo-height");
+  }
   surface::SensorSpec model;
   model.type = surface::parse_sensor_type(s.sensor);
   model.footprint_radius_m = s.footprint_radius_m;

@@ -22,7 +22,7 @@ std::string write_surfaces(const std::string& name, std::vector<double> gates, d
   int n = 0;
   for (double level : {0.35, 0.55}) {
     for (double g : gates) {
-      io::HeightField f = testing::make_field(testing::side_crater(level, 0.6, g), "f" + std::to_string(n++),
+      io::HeightField f = testing::make_field(testing::side_crater(level, 0.6, g), fmt::format("f{}", n++),
                                               60, radius, false);
       w.write_frame(f, surface::FrameVolume{});
     }

@@ -7,6 +7,7 @@
 #include "silosense/optimize/field_transform.h"
 #include "silosense/optimize/heuristics.h"
 #include "silosense/optimize/objective.h"
+#include "silosense/optimize/random_study.h"
 #include "synthetic_fields.h"
 
 namespace silosense::optimize {
@@ -96,6 +97,21 @@ TEST(GateAngles, RotatingATiltedPlaneTurnsItsAzimuth) {
     }
   }
   EXPECT_EQ(at_gate_angles(std::vector<io::HeightField>{f}, even_angles(4)).size(), 4u);
+}
+
+// On cones the 1/6 D point is exact, so it beats every random draw's P5; the study is seeded.
+TEST(RandomStudy, DistributionIsOrderedSeededAndAboveOneSixthD) {
+  const Objective obj(testing::cone_set(60), bilinear_sampler(), {});
+  const RandomStudy a = random_layout_study(obj, 1, 300, 9, {});
+  const RandomStudy b = random_layout_study(obj, 1, 300, 9, {});
+  ASSERT_EQ(a.values.size(), 300u);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_LE(a.p5, a.median);
+  EXPECT_LE(a.median, a.p95);
+  EXPECT_LT(obj.evaluate(one_sixth_d_single(kRadius)).value, a.p5);
+  const std::vector<double> v{1, 2, 3, 4};
+  EXPECT_EQ(nearest_rank_quantile(v, 0.5), 2.0);
+  EXPECT_EQ(nearest_rank_quantile(v, 0.95), 4.0);
 }
 
 }  // namespace
