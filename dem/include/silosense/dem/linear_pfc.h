@@ -25,6 +25,9 @@ struct LinearPfc {
     double damping_normal = 0.0;
     double damping_shear = 0.0;
     bool normal_tension = false;
+    // 2 beta sqrt(k), so that a contact needs one square root (of m*) for both dashpots.
+    double dashpot_normal = 0.0;
+    double dashpot_shear = 0.0;
 
     static void check(const Material& m, io::Problems& problems) {
       const double inf = std::numeric_limits<double>::infinity();
@@ -35,9 +38,12 @@ struct LinearPfc {
       check_range(problems, m, "damping_shear", m.damping_shear, 0.0, 1.0, false, true);
     }
     static Params combine(const Material& a, const Material& b, const ModelOptions& opt) {
-      return {series(a.kn, b.kn),         series(a.ks, b.ks),
-              std::min(a.friction, b.friction), mean(a.damping_normal, b.damping_normal),
-              mean(a.damping_shear, b.damping_shear), opt.normal_tension};
+      Params p{series(a.kn, b.kn),         series(a.ks, b.ks),
+               std::min(a.friction, b.friction), mean(a.damping_normal, b.damping_normal),
+               mean(a.damping_shear, b.damping_shear), opt.normal_tension};
+      p.dashpot_normal = 2.0 * p.damping_normal * std::sqrt(p.kn);
+      p.dashpot_shear = 2.0 * p.damping_shear * std::sqrt(p.ks);
+      return p;
     }
   };
 
@@ -48,7 +54,8 @@ struct LinearPfc {
   static ContactForce evaluate(const Params& p, const ContactGeometry& g, double* history) {
     const Vec3& n = g.normal;
     const double vn = g.rel_velocity.dot(n);  // > 0 when separating
-    double fn = p.kn * g.overlap - 2.0 * p.damping_normal * std::sqrt(p.kn * g.mass_eff) * vn;
+    const double root_mass = std::sqrt(g.mass_eff);
+    double fn = p.kn * g.overlap - p.dashpot_normal * root_mass * vn;
     if (!p.normal_tension) fn = std::max(fn, 0.0);
 
     ContactForce out;
@@ -70,7 +77,7 @@ struct LinearPfc {
       fs *= limit / norm;
       xi = -fs / p.ks;
     } else {
-      fs -= 2.0 * p.damping_shear * std::sqrt(p.ks * g.mass_eff) * vt;
+      fs -= p.dashpot_shear * root_mass * vt;
     }
     out.force += fs;
     return out;
