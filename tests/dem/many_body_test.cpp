@@ -44,9 +44,13 @@ SystemSpec box_of_spheres(int n, double r, double a, double speed, const Materia
 // Reference: with no damping and no friction the contact forces are conservative, and velocity
 // Verlet (symplectic) keeps kinetic + elastic energy within a bounded oscillation. Tolerance
 // 0.1 % of the initial energy over the whole run (issue 3), sampled every 500 steps.
-double max_energy_drift(long steps, long* contacts_seen) {
-  const Material m = linear_material("elastic", 1e5, 0.0, 0.0);
+double max_energy_drift(long steps, long* contacts_seen, const std::string& model = "linear_pfc") {
+  Material m = linear_material("elastic", 1e5, 0.0, 0.0);
+  m.young_modulus = 5e7;
+  m.poisson_ratio = 0.3;
+  m.restitution = 1.0;
   SystemSpec spec = box_of_spheres(10, 0.01, 0.03, 1.0, m, 7);
+  spec.run.contact_model = model;
   spec.run.time_step_safety = 0.05;  // about 60 steps per particle-particle contact
   Engine e(spec);
   const double e0 = e.energy().total_j();
@@ -66,6 +70,15 @@ TEST(EnergyConservation, ThousandSpheresTenThousandSteps) {
   long contacts = 0;
   const double drift = max_energy_drift(10000, &contacts);
   testing::report("energy drift, 1,000 spheres, 10,000 steps", drift, 1e-3);
+  EXPECT_GT(contacts, 20);
+  EXPECT_LT(drift, 1e-3);
+}
+
+// Same with Hertz-Mindlin: checks its elastic energy 8/15 E* sqrt(R*) d^2.5 as well.
+TEST(EnergyConservation, HertzThousandSpheresTenThousandSteps) {
+  long contacts = 0;
+  const double drift = max_energy_drift(10000, &contacts, "hertz_mindlin");
+  testing::report("Hertz energy drift, 1,000 spheres, 10,000 steps", drift, 1e-3);
   EXPECT_GT(contacts, 20);
   EXPECT_LT(drift, 1e-3);
 }
