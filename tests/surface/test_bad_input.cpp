@@ -104,6 +104,17 @@ TEST(BedRules, BelowFloorAndInFlightParticlesAreNotSurface) {
   EXPECT_DOUBLE_EQ(bed.height_at(0.0, 0.0), 0.2);
 }
 
+TEST(BedRules, EmptiedSiloHasZeroVolume) {
+  // Every particle below the floor (the silo has discharged): a valid frame, volume 0.
+  io::Frame f;
+  test::add_particle(f, 0.0, 0.0, -0.5, 0.05);
+  const FrameSurface s = analyse_frame(f, test::silo(1.0));
+  EXPECT_EQ(s.volume.bed.used, 0u);
+  EXPECT_DOUBLE_EQ(s.volume.tin_volume_m3, 0.0);
+  EXPECT_DOUBLE_EQ(s.volume.particle_volume_m3, 0.0);
+  EXPECT_DOUBLE_EQ(s.volume.heights.max_m, 0.0);
+}
+
 TEST(BedRules, FloorOffsetIsRemoved) {
   // Heights are above the floor whatever floor_z_m is.
   io::Frame f;

@@ -111,6 +111,20 @@ TEST(Sensors, RadarOnTiltedPlaneReadsTheNearestEcho) {
   EXPECT_NEAR(r.echo_y_m, 0.0, 0.0025);
 }
 
+TEST(Sensors, RadarConeStraddlingTheWallIsClipped) {
+  // Plane h = 0.5 + 0.5 x rising towards the wall at x = 1, antenna at (0.95, 0, 2), 30 deg: the
+  // nearest plane point (x = 1.36) lies beyond the wall, so the echo comes from the wall's foot of
+  // the plane at (1, 0, 1): the radar reads 2 - sqrt(0.05^2 + 1). Tolerance 1e-3 m (grid 0.005 m).
+  const io::HeightField f =
+      sample_height_field(1.0, 0.005, [](double x, double) { return 0.5 + 0.5 * x; });
+  SensorSpec s = sensor(SensorType::kRadar, 0.95, 0.0);
+  s.beam_half_angle_rad = 30.0 * kPi / 180.0;
+  const Reading r = read_sensor(s, f);
+  EXPECT_NEAR(r.level_m, 2.0 - std::sqrt(0.05 * 0.05 + 1.0), 1e-3);
+  EXPECT_LE(std::hypot(r.echo_x_m, r.echo_y_m), 1.0);
+  EXPECT_GT(r.echo_x_m, 0.98);
+}
+
 TEST(Sensors, RadarOnSpheresMatchesBruteForce) {
   // Reference: the nearest of 2,000 x 1,000 points on each sphere that lie inside the cone.
   io::Frame frame;
