@@ -192,6 +192,26 @@ TEST(Guards, EscapeNamesTheDomainSetting) {
   }
 }
 
+// An elastic collision's energy wobbles at round-off level during the contact; with an absurdly
+// tight limit the energy guard must trip and name its setting.
+TEST(Guards, EnergyGrowthNamesItsSetting) {
+  SystemSpec spec;
+  spec.materials = {linear_material("m", 1e5, 0.0)};
+  spec.particles = {sphere({-0.0105, 0, 0}, {1, 0, 0}, 0.01, "m"), sphere({0.0105, 0, 0}, {-1, 0, 0}, 0.01, "m")};
+  spec.run.gravity = Vec3::Zero();
+  spec.run.time_step_safety = 0.5;
+  spec.run.energy_growth_limit = 1e-12;
+  spec.run.guard_every_steps = 1;
+  Engine e(spec);
+  try {
+    e.advance(0.01);
+    FAIL() << "no guard tripped";
+  } catch (const io::RuntimeFailure& err) {
+    EXPECT_THAT(std::string(err.what()), HasSubstr("total energy rose"));
+    EXPECT_THAT(std::string(err.what()), HasSubstr("run.energy_growth_limit"));
+  }
+}
+
 TEST(Statistics, RestingSphereHasSmallMechanicalRatioAndOneContact) {
   SystemSpec spec = one_sphere_on_floor();
   spec.run.local_damping = 0.7;
