@@ -204,7 +204,7 @@ void write_json(const FileSummary& s) {
   j.key("file").string(s.path);
   j.key("xdmf").string(io::xdmf_path_for(s.path));
   j.key("format").string(io::kSnapshotFormat);
-  j.key("version").integer(io::kSnapshotVersion);
+  j.key("version").integer(s.info.format_version);
   j.key("scenario_name").string(s.info.scenario_name);
   j.key("scenario").string(s.info.scenario_text);
   j.key("tool_version").string(s.info.tool_version);
@@ -275,7 +275,7 @@ void write_json(const FileSummary& s) {
 void write_text(const FileSummary& s) {
   const auto& info = s.info;
   fmt::print("file          {} (ParaView: {})\n", s.path, io::xdmf_path_for(s.path));
-  fmt::print("format        {}, version {}\n", io::kSnapshotFormat, io::kSnapshotVersion);
+  fmt::print("format        {}, version {}\n", io::kSnapshotFormat, info.format_version);
   const auto lines = std::count(info.scenario_text.begin(), info.scenario_text.end(), '\n');
   fmt::print("scenario      {} (scenario text: {} lines)\n",
              info.scenario_name.empty() ? "(unnamed)" : info.scenario_name, lines);

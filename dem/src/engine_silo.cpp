@@ -46,8 +46,8 @@ void Engine::add_particles(const std::vector<ParticleSpec>& particles) {
     p.id[i] = q.id;
   }
   problems.throw_if_any();
+  // The new grains' forces start as their weight (set above); the next step computes contacts.
   impl_->rebuild();
-  impl_->compute_forces();
   const EnergyBudget e = energy();
   s.energy_start = e.total_j();
   const double height = std::abs((s.domain_max - s.domain_min).dot(s.gravity.normalized()));

@@ -222,11 +222,10 @@ Engine fill_radius_expansion(const SiloScenario& s, const std::vector<WallSpec>&
     spheres = spheres_of(e);
     rep.maybe(e, SiloPhase::kFill, k, stages, 0.0);
   }
-  // Exact final radii (the stages' products carry rounding): grains keep their drawn sizes.
+  // The stage factors multiply to initial_multiplier, so the radii are the drawn ones (to
+  // rounding). The engine re-sorts particles, so take them from it, not from `radii`.
   SystemSpec final_spec = phase_spec(s, walls);
   final_spec.particles = to_particles(spheres, f.material, 0);
-  for (std::size_t i = 0; i < final_spec.particles.size(); ++i)
-    final_spec.particles[i].radius = radii[i];
   return Engine(final_spec);
 }
 

@@ -53,7 +53,8 @@ SiloGeometry read_silo(hid_t file, const std::string& path) {
 
 std::vector<Vec3> to_vec3(const std::vector<double>& flat) {
   std::vector<Vec3> out(flat.size() / 3);
-  std::copy(flat.begin(), flat.end(), out.data()->data());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
   return out;
 }
 }  // namespace
@@ -85,11 +86,12 @@ SnapshotReader::SnapshotReader(const std::string& path) : impl_(std::make_unique
                                  "surfaces are expected)",
                                  path, format.value_or("missing"), kSnapshotFormat));
   const auto version = h5::read_attr_int(f, "version");
-  if (!version || *version > kSnapshotVersion)
+  if (!version || *version < 1 || *version > kSnapshotVersion)
     throw InputError(fmt::format("{}: snapshot format version {} is not supported (this build "
                                  "reads up to {}); upgrade silosense",
                                  path, version ? std::to_string(*version) : "missing",
                                  kSnapshotVersion));
+  impl_->info.format_version = static_cast<int>(*version);
   impl_->info.scenario_name = h5::read_attr_string(f, "scenario_name").value_or("");
   impl_->info.scenario_text = h5::read_attr_string(f, "scenario").value_or("");
   impl_->info.tool_version = h5::read_attr_string(f, "tool_version").value_or("");

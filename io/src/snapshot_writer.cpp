@@ -154,10 +154,15 @@ void SnapshotWriter::write_frame(const Frame& frame) {
   h5::write_attr(g.get(), "step", frame.step);
   h5::write_attr(g.get(), "discharged_mass_kg", frame.discharged_mass_kg);
   h5::write_ints(g.get(), "id", frame.id.data(), n);
-  h5::write_doubles(g.get(), "position", frame.position.data()->data(), n, 3);
+  // std::array<double, 3> is three contiguous doubles; an empty frame (the end of a discharge)
+  // passes a null pointer with zero rows.
+  auto flat = [](const std::vector<Vec3>& v) {
+    return v.empty() ? nullptr : reinterpret_cast<const double*>(v.data());
+  };
+  h5::write_doubles(g.get(), "position", flat(frame.position), n, 3);
   h5::write_doubles(g.get(), "radius", frame.radius.data(), n, 0);
-  h5::write_doubles(g.get(), "velocity", frame.velocity.data()->data(), n, 3);
-  h5::write_doubles(g.get(), "angular_velocity", frame.angular_velocity.data()->data(), n, 3);
+  h5::write_doubles(g.get(), "velocity", flat(frame.velocity), n, 3);
+  h5::write_doubles(g.get(), "angular_velocity", flat(frame.angular_velocity), n, 3);
   g.reset();
   frames.reset();
   flush();

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace silosense::io {
 
 bool Range::contains(double v) const {
+  if (allow_infinity && v == std::numeric_limits<double>::infinity()) return true;
   if (!std::isfinite(v)) return false;
   const bool lo = min_open ? v > min : v >= min;
   const bool hi = max_open ? v < max : v <= max;
@@ -20,7 +22,8 @@ std::string Range::text() const {
   const bool has_min = min > -1e307, has_max = max < 1e307;
   if (has_min && has_max)
     return fmt::format("in {}{:g}, {:g}{}", min_open ? "(" : "[", min, max, max_open ? ")" : "]");
-  if (has_min) return fmt::format("{} {:g}", min_open ? ">" : ">=", min);
+  if (has_min)
+    return fmt::format("{} {:g}{}", min_open ? ">" : ">=", min, allow_infinity ? " or inf" : "");
   if (has_max) return fmt::format("{} {:g}", max_open ? "<" : "<=", max);
   return "any finite number";
 }

@@ -43,7 +43,7 @@ std::string problems_of(const std::string& text) {
 
 TEST(SiloSpec, EveryPresetParses) {
   for (const char* name :
-       {"small_center", "small_side", "thesis_model1", "thesis_model2", "thesis_model3",
+       {"small_center", "small_side", "small_side_holdout", "thesis_model1", "thesis_model2", "thesis_model3",
         "thesis_model1_calibrated", "thesis_model2_calibrated", "thesis_model3_calibrated",
         "thesis_model3_printed_gate"}) {
     EXPECT_EQ(problems_of(preset(name)), "") << name;
@@ -122,7 +122,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"NegativeGateOpening", "size_y = 0.20", "size_y = 0.20\nopen_at_s = -1",
                 "'gate[0].open_at_s': value -1 s is out of range"},
         BadCase{"SyntaxError", "[silo]", "[silo", "TOML syntax error"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& p) { return std::string(p.param.name); });
 
 TEST(SiloSpec, AllProblemsOfAFileAreReportedTogether) {
   std::string text = edited("porosity = 0.45", "porosity = 0.1");

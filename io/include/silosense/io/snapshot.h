@@ -78,6 +78,7 @@ struct Frame {
 
 // What a run file says about itself (root attributes, /silo, /material).
 struct RunInfo {
+  int format_version = kSnapshotVersion;  // as read from the file
   std::string scenario_name;
   std::string scenario_text;
   std::string tool_version;

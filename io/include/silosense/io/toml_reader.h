@@ -23,6 +23,8 @@ struct Range {
   double max = 1e308;
   bool min_open = false;
   bool max_open = false;
+  bool allow_infinity = false;  // TOML `inf` accepted (a rigid wall's stiffness)
+  static Range positive_or_infinite() { return {0.0, 1e308, true, false, true}; }
   static Range positive() { return {0.0, 1e308, true, false}; }
   static Range non_negative() { return {0.0, 1e308, false, false}; }
   static Range closed(double a, double b) { return {a, b, false, false}; }

@@ -1,0 +1,40 @@
+#pragma once
+// One-line progress on stderr for long runs: phase, simulated time, rate and ETA.
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <string>
+
+#include "silosense/dem/silo_run.h"
+
+namespace silosense::app {
+
+inline const char* phase_name(dem::SiloPhase p) {
+  switch (p) {
+    case dem::SiloPhase::kFill: return "fill";
+    case dem::SiloPhase::kSettle: return "settle";
+    case dem::SiloPhase::kDischarge: return "discharge";
+    case dem::SiloPhase::kDone: return "done";
+  }
+  return "";
+}
+
+// Prints a progress line; `label` names the run (several runs share a terminal in the demo).
+inline void print_silo_progress(const std::string& label, const dem::SiloProgress& p) {
+  std::string detail;
+  if (p.phase == dem::SiloPhase::kFill)
+    detail = fmt::format("stage {:.0f}/{:.0f}", p.phase_time_s, p.phase_limit_s);
+  else if (p.phase == dem::SiloPhase::kSettle)
+    detail = fmt::format("t = {:.2f} s (max {:.3g} s), mechanical ratio {:.2e}", p.phase_time_s,
+                         p.phase_limit_s, p.mechanical_ratio);
+  else
+    detail = fmt::format("t = {:.2f} s (max {:.3g} s), {:.1f} % discharged", p.phase_time_s,
+                         p.phase_limit_s, 100.0 * p.discharged_fraction);
+  const std::string eta = p.eta_s >= 0 ? fmt::format(", ETA {:.0f} s at most", p.eta_s) : "";
+  fmt::print(stderr, "[{}] {:9} {:6} grains  {}  {:.2e} particle-steps/s, {:.0f} s elapsed{}\n",
+             label, phase_name(p.phase), p.particles, detail, p.particle_steps_per_s,
+             p.wall_time_s, eta);
+  std::fflush(stderr);
+}
+
+}  // namespace silosense::app
