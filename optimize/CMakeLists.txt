@@ -17,4 +17,4 @@ silosense_module(optimize
     src/search.cpp
     src/sensor_sampler.cpp
   DEPS silosense::io silosense::surface Eigen3::Eigen
-  PRIVATE_DEPS NLopt::nlopt fmt::fmt)
+  PRIVATE_DEPS NLopt::nlopt fmt::fmt OpenMP::OpenMP_CXX)

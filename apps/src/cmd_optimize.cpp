@@ -151,6 +151,7 @@ void add_optimize_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--seed", args->run.seed, "Seed of noise, random starts and stochastic searches")->capture_default_str();
   cmd->add_option("--gate-angles", args->run.gate_angles_deg, "Also present every run turned by these angles [deg]")->delimiter(',');
   cmd->add_option("--gate-angle-count", args->run.gate_angle_count, "Present every run at N evenly spaced gate angles");
+  cmd->add_option("--threads", args->run.threads, "Threads reading the snapshots (footprint sensors)")->capture_default_str();
   cmd->add_option("--frame-stride", args->run.frame_stride, "Use every N-th frame")->capture_default_str();
   cmd->add_option("--repose-deg", args->run.repose_angle_deg, "Angle of repose for the cone estimator")->capture_default_str();
   cmd->add_option("--ridge", args->run.ridge_lambda, "Relative ridge penalty of learned/pod")->capture_default_str();

@@ -18,6 +18,9 @@ constexpr NamedAggregate kAggregates[] = {{"mean", Aggregate::kMeanAbs},
                                           {"max", Aggregate::kMaxAbs},
                                           {"p95", Aggregate::kP95}};
 
+// Below this many snapshots a thread team costs more than it saves.
+constexpr Eigen::Index kParallelSnapshots = 32;
+
 double max_bed_height(std::span<const io::HeightField> fields) {
   double top = 0.0;
   for (const io::HeightField& f : fields) {
@@ -89,6 +92,7 @@ ErrorStats error_stats(std::span<const double> errors, std::span<const double> w
 
 io::Problems ObjectiveOptions::check(const std::string& where) const {
   io::Problems p = estimator.check(where);
+  if (threads < 1) p.add(fmt::format("{}: threads = {} must be at least 1", where, threads));
   if (!(capacity_height_m >= 0.0) || !std::isfinite(capacity_height_m)) {
     p.add(fmt::format("{}: capacity_height_m = {} must be finite and >= 0 (0: highest bed top)",
                       where, capacity_height_m));
@@ -152,11 +156,20 @@ Objective::Objective(std::vector<io::HeightField> training, HeightSampler sample
 
 Eigen::MatrixXd Objective::read_all(const Layout& layout,
                                     std::span<const io::HeightField> fields) const {
-  Eigen::MatrixXd h(static_cast<Eigen::Index>(fields.size()), static_cast<Eigen::Index>(layout.size()));
-  for (std::size_t s = 0; s < layout.size(); ++s) {
-    const double x = layout.sensors[s].x_m(), y = layout.sensors[s].y_m();
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-      h(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(s)) = sampler_(fields[f], x, y);
+  const auto n = static_cast<Eigen::Index>(fields.size());
+  const auto k = static_cast<Eigen::Index>(layout.size());
+  Eigen::MatrixXd h(n, k);
+  // Readings are the hot spot with footprint sensors. Each (snapshot, sensor) cell is written by
+  // one thread only and the statistics are computed afterwards in a fixed order, so the result
+  // does not depend on the thread count. The sampler must be thread-safe (surface/'s are pure).
+  // Opt-in: one evaluation is tens of microseconds, and a thread team per evaluation on a busy
+  // machine costs more than it saves (measured 30x slower under a load of 9 on 2 cores).
+  const int threads = std::max(1, options_.threads);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= kParallelSnapshots)
+  for (Eigen::Index f = 0; f < n; ++f) {
+    for (Eigen::Index s = 0; s < k; ++s) {
+      const SensorPosition& p = layout.sensors[static_cast<std::size_t>(s)];
+      h(f, s) = sampler_(fields[static_cast<std::size_t>(f)], p.x_m(), p.y_m());
     }
   }
   return h;
@@ -213,6 +226,32 @@ Evaluation Objective::evaluate_on(const Layout& layout,
   return judge(est, read_all(layout, test), test, {});
 }
 
-double Objective::value(const Layout& layout) const { return evaluate(layout).value; }
+double Objective::value(const Layout& layout) const {
+  // Same numbers as evaluate().value without the per-snapshot records; max, mean and RMS need
+  // no sort (the search calls this tens of thousands of times).
+  if (options_.aggregate == Aggregate::kP95) return evaluate(layout).value;
+  const Eigen::MatrixXd h = read_all(layout, training_);
+  const AffineEstimate est = fit(layout, h);
+  const Eigen::VectorXd estimates = (h * est.weights_m2).array() + est.offset_m3;
+  const bool current = options_.scale == ErrorScale::kCurrentVolume;
+  double total = 0.0, sum_abs = 0.0, sum_sq = 0.0, max_abs = 0.0;
+  for (std::size_t i = 0; i < training_.size(); ++i) {
+    const double reference = training_[i].reference_volume_m3;
+    const double diff = estimates(static_cast<Eigen::Index>(i)) - reference;
+    const bool has_current = reference > kMinCurrentFractionOfCapacity * capacity_m3_;
+    double w = options_.weights.empty() ? 1.0 : options_.weights[i];
+    if (current && !has_current) w = 0.0;
+    if (!(w > 0.0)) continue;
+    const double e = !std::isfinite(diff) ? INFINITY : current ? diff / reference : diff / capacity_m3_;
+    total += w, sum_abs += w * std::abs(e), sum_sq += w * e * e;
+    max_abs = std::max(max_abs, std::abs(e));
+  }
+  if (total <= 0.0) return 0.0;
+  switch (options_.aggregate) {
+    case Aggregate::kMeanAbs: return sum_abs / total;
+    case Aggregate::kRms: return std::sqrt(sum_sq / total);
+    default: return max_abs;
+  }
+}
 
 }  // namespace silosense::optimize

@@ -74,6 +74,7 @@ io::Problems RunSettings::check() const {
   } catch (const io::InputError& e) {
     p.add(fmt::format("--sensor: {}", e.what()));
   }
+  if (threads < 1) p.add(fmt::format("--threads {} must be at least 1", threads));
   ObjectiveOptions o = objective_options(1.0);
   p.append(o.estimator.check("estimator"));
   return p;
@@ -89,6 +90,7 @@ ObjectiveOptions RunSettings::objective_options(double capacity_height_m) const 
   }
   o.scale = scale == "capacity" ? ErrorScale::kCapacity : ErrorScale::kCurrentVolume;
   o.capacity_height_m = capacity_height_m;
+  o.threads = threads;
   o.estimator.repose_angle_deg = repose_angle_deg;
   o.estimator.ridge_lambda = ridge_lambda;
   o.estimator.pod_modes = pod_modes;

@@ -9,6 +9,7 @@
 #include "silosense/optimize/heuristics.h"
 #include "silosense/optimize/objective.h"
 #include "silosense/optimize/pod_basis.h"
+#include "silosense/optimize/sensor_sampler.h"
 #include "synthetic_fields.h"
 
 namespace silosense::optimize {
@@ -147,6 +148,28 @@ TEST(EstimatorVerification, VoronoiAndTinOnPlanesAndCones) {
     const Objective cones(testing::cone_set(200), bilinear_sampler(), o);
     EXPECT_LT(cones.evaluate(thesis_eighteen_point(kRadius)).current.max_abs, 0.03) << estimator_name(kind);
   }
+}
+
+// Reference: DESIGN.md "Grain-scale roughness" - a sensor bias b shifts the mean-height estimate
+// by b / mean height; an estimator with an intercept removes it. surface/'s laser with a 1 cm
+// bias at 1/6 D over cones: mean height is off by about 1 cm / 0.5 m = 2 %, learned is exact
+// to 1e-3 (the cone law V = pi R^2 h(2R/3) is linear in the biased reading).
+TEST(EstimatorVerification, InterceptRemovesSensorBias) {
+  surface::SensorSpec laser;
+  laser.noise.bias_m = 0.01;
+  const HeightSampler biased = make_sensor_sampler(laser);
+  const std::vector<io::HeightField> cones = testing::cone_set(200);
+  ObjectiveOptions capacity;
+  capacity.capacity_height_m = 1.0;  // relative to capacity the bias is b / H = 1 % exactly
+  const Objective mean(cones, biased, capacity);
+  const Evaluation m = mean.evaluate(one_sixth_d_single(kRadius));
+  EXPECT_GT(m.current.bias, 0.01);
+  EXPECT_NEAR(m.capacity.bias, 0.01, 1e-4);
+  EXPECT_LT(m.capacity.scatter, 1e-4);  // a bias, not scatter
+  ObjectiveOptions o;
+  o.estimator.kind = EstimatorKind::kLearnedLinear;
+  const Objective learned(cones, biased, o);
+  EXPECT_LT(learned.evaluate(one_sixth_d_single(kRadius)).current.max_abs, 1e-3);
 }
 
 }  // namespace

@@ -99,6 +99,27 @@ TEST(GateAngles, RotatingATiltedPlaneTurnsItsAzimuth) {
   EXPECT_EQ(at_gate_angles(std::vector<io::HeightField>{f}, even_angles(4)).size(), 4u);
 }
 
+// The search's fast path must give exactly what evaluate() reports, for every aggregate and
+// scale, with weights and a near-empty snapshot (left out of the current-relative statistics).
+TEST(Objective, FastValueEqualsEvaluate) {
+  std::vector<io::HeightField> set = testing::cone_set(40);
+  set.push_back(make_field([](double, double) { return 1e-5; }, "empty", 40));
+  for (Aggregate a : {Aggregate::kMeanAbs, Aggregate::kRms, Aggregate::kMaxAbs, Aggregate::kP95}) {
+    for (ErrorScale sc : {ErrorScale::kCurrentVolume, ErrorScale::kCapacity}) {
+      ObjectiveOptions o;
+      o.aggregate = a;
+      o.scale = sc;
+      o.weights.assign(set.size(), 1.0);
+      o.weights[2] = 3.0;
+      o.weights[3] = 0.0;
+      const Objective obj(set, bilinear_sampler(), o);
+      for (const Layout& l : random_layouts(kRadius, 2, 20, 4)) {
+        EXPECT_DOUBLE_EQ(obj.value(l), obj.evaluate(l).value) << aggregate_name(a);
+      }
+    }
+  }
+}
+
 // On cones the 1/6 D point is exact, so it beats every random draw's P5; the study is seeded.
 TEST(RandomStudy, DistributionIsOrderedSeededAndAboveOneSixthD) {
   const Objective obj(testing::cone_set(60), bilinear_sampler(), {});

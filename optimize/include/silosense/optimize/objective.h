@@ -40,6 +40,9 @@ struct ObjectiveOptions {
   double capacity_height_m = 0.0;
   std::vector<double> weights;  // one per training snapshot; empty = equal
   EstimatorOptions estimator;
+  // Threads reading the snapshots of one evaluation (OpenMP). 1 by default: worth it only for
+  // footprint sensors over hundreds of snapshots on an otherwise idle machine.
+  int threads = 1;
 
   io::Problems check(const std::string& where) const;
 };

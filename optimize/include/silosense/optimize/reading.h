@@ -19,6 +19,8 @@ struct Reading {
 // Height that one sensor hung at (x, y) reports over `field`. Must be deterministic for a given
 // (field, x, y): the search compares candidates and a reading that changes between calls would
 // make it chase noise. Seeded sensor noise belongs inside the sampler, keyed on its arguments.
+// The objective calls it from several threads at once (OpenMP over snapshots): it must be
+// thread-safe, i.e. pure.
 using HeightSampler = std::function<double(const io::HeightField& field, double x_m, double y_m)>;
 
 std::vector<Reading> read_layout(const Layout& layout, const io::HeightField& field,

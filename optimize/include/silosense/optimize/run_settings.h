@@ -37,6 +37,7 @@ struct RunSettings {
   double ridge_lambda = 1e-9;
   int pod_modes = 4;
   std::string tin_wall = "nearest";      // "nearest" or "cone"
+  int threads = 1;                       // reading threads (ObjectiveOptions::threads)
 
   io::Problems check() const;
   ObjectiveOptions objective_options(double capacity_height_m) const;
