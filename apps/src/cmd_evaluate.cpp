@@ -129,7 +129,7 @@ int run_evaluate(EvaluateArgs& a) {
 void add_evaluate_command(CLI::App& app, CommandAction& action) {
   auto* cmd = app.add_subcommand("evaluate", "Volume error of given layouts and heuristics");
   auto args = std::make_shared<EvaluateArgs>();
-  cmd->add_option("surfaces", args->surfaces, "Snapshot files (.h5) of the runs to judge on")->required();
+  cmd->add_option("surfaces", args->surfaces, "Surface or snapshot files (.h5) of the runs to judge on")->required();
   cmd->add_option("--train", args->train, "Fit learned estimators on these runs (the others are held out)");
   cmd->add_option("--layout", args->layouts,
                   "layouts.json, 1/6D, 1/6D-pair, center, thesis-3, thesis-18 or random:N (repeatable)");

@@ -134,7 +134,7 @@ int run_optimize(OptimizeArgs& a) {
 void add_optimize_command(CLI::App& app, CommandAction& action) {
   auto* cmd = app.add_subcommand("optimize", "Search sensor count and positions for the least volume error");
   auto args = std::make_shared<OptimizeArgs>();
-  cmd->add_option("surfaces", args->run.train_files, "Snapshot files (.h5) of the training runs");
+  cmd->add_option("surfaces", args->run.train_files, "Surface or snapshot files (.h5) of the training runs");
   cmd->add_option("--train", args->extra_train, "More training runs");
   cmd->add_option("--test", args->run.test_files, "Held-out runs the layouts are judged on");
   cmd->add_option("--sensors", args->sensors, "Sensor count or range, e.g. 1-4")->capture_default_str();
