@@ -14,7 +14,8 @@ PACKAGES=(
   python3-h5py python3-numpy
   gnuplot-nox
 )
-if [[ "${SILOSENSE_BROWSER_DEPS:-0}" == 1 ]]; then PACKAGES+=(chromium); fi
+# chromium runs the report's browser test (tests/report); SILOSENSE_BROWSER_DEPS=0 leaves it out.
+if [[ "${SILOSENSE_BROWSER_DEPS:-1}" == 1 ]]; then PACKAGES+=(chromium); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,11 +1,65 @@
+// silosense report: the error report of a set of runs (and optionally the optimizer's layouts)
+// as a self-contained HTML page, Markdown, and CSV/JSON tables. The work is in report/; this file
+// only maps the command line onto ReportOptions.
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <memory>
+
 #include "command.h"
+#include "report/report.h"
 
 namespace silosense::app {
+namespace {
+
+struct ReportArgs {
+  report::ReportOptions options;
+  std::string layouts;
+  bool quiet = false;
+};
+
+int run_report(ReportArgs& a) {
+  if (!a.layouts.empty()) a.options.layouts_json = a.layouts;
+  if (!a.quiet) {
+    a.options.progress = [](const std::string& line) {
+      fmt::print(stderr, "[report] {}\n", line);
+      std::fflush(stderr);
+    };
+  }
+  const report::ReportSummary s = report::write_report(a.options);
+  fmt::print("{}\n\nreport: {} ({} scenarios, {} snapshots, {} figures, {} tables, {:.1f} s)\n", s.headline,
+             s.index_html, s.scenarios, s.snapshots, s.figures.size(), s.tables.size(), s.wall_time_s);
+  return kExitOk;
+}
+
+}  // namespace
 
 void add_report_command(CLI::App& app, CommandAction& action) {
   auto* cmd = app.add_subcommand("report", "Error report (HTML, Markdown, CSV/JSON)");
-  cmd->allow_extras();
-  cmd->callback([&action] { action = [] { return not_yet_available("report", "7"); }; });
+  auto args = std::make_shared<ReportArgs>();
+  auto& o = args->options;
+  cmd->add_option("inputs", o.inputs, "Run files (RUN.h5) or surface files (SURFACES.h5), one scenario each")->required();
+  cmd->add_option("--layouts", args->layouts, "layouts.json written by `silosense optimize`");
+  cmd->add_option("-o,--out", o.out_dir, "Output folder (index.html, report.md, tables/, plots/)")->required();
+  cmd->add_option("--title", o.title, "Page title")->capture_default_str();
+  cmd->add_option("--estimator", o.settings.estimator, "mean, voronoi, tin, cone, learned, pod")->capture_default_str();
+  cmd->add_option("--objective", o.settings.objective, "Aggregate: mean, rms, max, p95")->capture_default_str();
+  cmd->add_option("--silo-height", o.settings.silo_height_m, "Capacity height H [m]; default from the runs");
+  cmd->add_option("--sensor", o.settings.sensor, "Sensor model: laser, plumb-bob, radar")->capture_default_str();
+  cmd->add_option("--footprint", o.settings.footprint_radius_m, "Plumb-bob disc radius [m]")->capture_default_str();
+  cmd->add_option("--beam-deg", o.settings.beam_half_angle_deg, "Radar beam half-angle [deg]")->capture_default_str();
+  cmd->add_option("--noise-sigma", o.settings.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
+  cmd->add_option("--noise-bias", o.settings.noise_bias_m, "Sensor bias [m]")->capture_default_str();
+  cmd->add_option("--seed", o.settings.seed, "Seed of noise and random layouts")->capture_default_str();
+  cmd->add_option("--frame-stride", o.settings.frame_stride, "Use every N-th frame")->capture_default_str();
+  cmd->add_option("--repose-deg", o.settings.repose_angle_deg, "Angle of repose for the cone estimator")->capture_default_str();
+  cmd->add_option("--random-draws", o.random_draws, "Random layouts per sensor count")->capture_default_str();
+  cmd->add_option("--maps", o.max_map_snapshots, "Height maps per scenario")->capture_default_str();
+  cmd->add_option("--sections", o.max_section_snapshots, "Cross-section curves per scenario")->capture_default_str();
+  cmd->add_option("--beverloo-c", o.beverloo.c, "Beverloo discharge coefficient C")->capture_default_str();
+  cmd->add_option("--beverloo-k", o.beverloo.k, "Beverloo empty-annulus coefficient k")->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
+  cmd->callback([&action, args] { action = [args] { return run_report(*args); }; });
 }
 
 }  // namespace silosense::app

@@ -1,0 +1,17 @@
+# The report of issue 7, compiled from apps/src/report without the rest of the CLI.
+file(GLOB report_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/src/report/*.cpp)
+set(report_libs silosense::io silosense::surface silosense::optimize CLI11::CLI11 fmt::fmt)
+
+silosense_test(report_unit_tests
+  SOURCES test_report_units.cpp ${report_sources}
+  LIBS ${report_libs}
+  LABEL unit)
+target_include_directories(report_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src)
+
+# One program, so the synthetic runs, the search and the report are built once for all its tests.
+silosense_test(report_regression_tests
+  SOURCES test_report.cpp test_report_cli.cpp ${report_sources} ${PROJECT_SOURCE_DIR}/apps/src/cmd_report.cpp
+          ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp
+  LIBS ${report_libs}
+  LABEL regression)
+target_include_directories(report_regression_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,114 @@
+// The report built end to end from two small synthetic runs (a centre and a side discharge) and
+// a layouts.json from a short real search: every promised file exists, the page is self-contained,
+// the tables hold the thesis' layouts and the optimal ones, and the summary's numbers are the
+// tables' numbers. The browser check lives in test_browser.cpp.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "report/report.h"
+#include "report_fixture.h"
+
+namespace silosense::report {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+TEST_F(ReportFixture, WritesEveryPromisedFile) {
+  const fs::path dir = out_dir();
+  for (const char* f : {"index.html", "report.md", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+    EXPECT_GT(fs::file_size(dir / f), 500u) << f;
+  }
+  for (const char* id : {"scenarios", "volumes_s1", "volumes_s2", "levels_s1", "levels_s2", "layout_errors",
+                         "sensor_count", "random_layouts", "train_test", "positions"}) {
+    EXPECT_TRUE(fs::exists(dir / "tables" / (std::string(id) + ".csv"))) << id;
+    EXPECT_TRUE(fs::exists(dir / "tables" / (std::string(id) + ".json"))) << id;
+  }
+  for (const char* id : {"discharge_s1", "maps_s1", "section_s1", "volume_s1", "discharge_s2", "maps_s2",
+                         "section_s2", "volume_s2", "sensor_count", "random_layouts", "train_test"}) {
+    EXPECT_TRUE(fs::exists(dir / "plots" / (std::string(id) + ".png"))) << id;
+    EXPECT_TRUE(fs::exists(dir / "plots" / (std::string(id) + ".gp"))) << id;
+  }
+  EXPECT_EQ(summary().figures.size(), 11u);
+  EXPECT_EQ(summary().scenarios, 2u);
+  EXPECT_EQ(summary().snapshots, 8u);
+}
+
+TEST_F(ReportFixture, HtmlIsSelfContained) {
+  const std::string html = read(out_dir() / "index.html");
+  EXPECT_THAT(html, Not(HasSubstr("http://")));
+  EXPECT_THAT(html, Not(HasSubstr("https://")));
+  EXPECT_THAT(html, Not(HasSubstr("<link")));
+  EXPECT_THAT(html, Not(HasSubstr("@import")));
+  EXPECT_THAT(html, Not(HasSubstr("url(")));
+  EXPECT_THAT(html, Not(HasSubstr("<script src")));
+  // Every src= and href= is a data URI or an anchor on the page.
+  const std::regex ref(R"((src|href)=\"([^\"]{0,30}))");
+  int images = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator(); ++it) {
+    const std::string attr = (*it)[1], value = (*it)[2];
+    if (attr == "src") {
+      EXPECT_EQ(value.rfind("data:image/png;base64,", 0), 0u) << value;
+      ++images;
+    } else {
+      EXPECT_EQ(value.rfind("#", 0), 0u) << value;
+    }
+  }
+  EXPECT_EQ(images, 11);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(html.begin(), html.end(), '\0')), 0u);
+}
+
+TEST_F(ReportFixture, TablesHoldTheThesisAndOptimalLayouts) {
+  const std::string volumes = read(out_dir() / "tables" / "volumes_s1.csv");
+  for (const char* label : {"18 points", "3 points", "2 points 1/6 D", "2 random points", "1 random point",
+                            "optimal k = 1", "optimal k = 2"}) {
+    EXPECT_THAT(volumes, HasSubstr(std::string(label) + ": V_est [m^3]")) << label;
+    EXPECT_THAT(volumes, HasSubstr(std::string(label) + ": e [%]")) << label;
+  }
+  EXPECT_THAT(volumes, HasSubstr("std h surface [m]"));
+  EXPECT_EQ(std::count(volumes.begin(), volumes.end(), '\n'), 5);  // header + 4 snapshots
+  const std::string levels = read(out_dir() / "tables" / "levels_s2.csv");
+  EXPECT_THAT(levels, HasSubstr("p18,"));
+  EXPECT_THAT(levels, HasSubstr("std of levels [m]"));
+  EXPECT_THAT(levels, HasSubstr("reference volume [m^3]"));
+  const std::string random = read(out_dir() / "tables" / "random_layouts.csv");
+  EXPECT_THAT(random, HasSubstr("\n1,1000,"));
+  EXPECT_THAT(random, HasSubstr("\n2,1000,"));
+  const std::string tt = read(out_dir() / "tables" / "train_test.json");
+  EXPECT_THAT(tt, HasSubstr("\"optimal k = 2\""));
+  const std::string md = read(out_dir() / "report.md");
+  EXPECT_THAT(md, HasSubstr("![Figure 1](plots/discharge_s1.png)"));
+  EXPECT_THAT(md, HasSubstr("| 18 points |"));
+}
+
+TEST_F(ReportFixture, SummaryQuotesTheComputedNumbers) {
+  const ReportSummary& s = summary();
+  EXPECT_THAT(s.headline, HasSubstr("at r = "));
+  EXPECT_THAT(s.headline, HasSubstr("synthetic_center and synthetic_side"));
+  EXPECT_GE(s.recommended_sensors, 1);
+  EXPECT_FALSE(s.recommended_layout.empty());
+  EXPECT_GT(s.one_sixth_d_error, 0.0);
+  // The single 1/6 D sensor is a candidate, so the advice is never more than the 1 point knee worse.
+  EXPECT_LE(s.recommended_error, s.one_sixth_d_error + 0.01);
+  // The 1/6 D figure in the headline is the layout table's.
+  const std::string errors = read(out_dir() / "tables" / "layout_errors.csv");
+  std::istringstream lines(errors);
+  std::string line, row;
+  while (std::getline(lines, line))
+    if (line.rfind("1 point 1/6 D,", 0) == 0) row = line;
+  ASSERT_FALSE(row.empty());
+  const double objective_pct = std::stod(row.substr(row.rfind(',') + 1));
+  EXPECT_NEAR(objective_pct, 100.0 * s.one_sixth_d_error, 1e-9);
+  EXPECT_THAT(read(out_dir() / "summary.json"), HasSubstr("\"recommended_sensors\""));
+  EXPECT_THAT(read(out_dir() / "index.html"), HasSubstr("1/6 D rule gives"));
+}
+
+}  // namespace
+}  // namespace silosense::report
