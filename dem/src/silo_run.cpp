@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "random.h"
 #include "silo_fill.h"
@@ -243,39 +244,81 @@ Engine fill_pluviation(const SiloScenario& s, const std::vector<WallSpec>& walls
   const double spout = f.spout_radius_m > 0.0 ? f.spout_radius_m : g.radius_m;
   const double rho = find_material(s.system, f.material).density;
   SystemSpec spec = phase_spec(s, walls);
-  Engine e(spec);
-  std::size_t next = 0;
+  // The engine starts empty, so its "auto" time step comes from a probe holding the lightest
+  // and the largest grain this fill will create.
+  if (!spec.run.time_step_s) {
+    SystemSpec probe = spec;
+    const auto [lo, hi] = std::minmax_element(radii.begin(), radii.end());
+    probe.particles = to_particles({{Vec3(0, 0, 0.5 * g.height_m), *lo},
+                                    {Vec3(0, 0, 0.5 * g.height_m + 4 * rmax), *hi}},
+                                   f.material, 0);
+    spec.run.time_step_s = Engine(probe).time_step_s();
+  }
+  // Built with the first batch: an engine needs grains to size its cells and skin.
+  std::optional<Engine> e;
   const double fall_speed = 1.0;  // initial downward speed of a batch [m/s]
   double batch_interval = (slab_top - slab_bottom) / fall_speed;
   if (f.rain_rate_kg_s > 0.0) {
     const double slab_mass = 0.25 * rho * std::numbers::pi * spout * spout * (slab_top - slab_bottom);
     batch_interval = std::max(batch_interval, slab_mass / f.rain_rate_kg_s);
   }
-  while (next < radii.size()) {
+  // Radii still to place, in drawing order; a grain that finds no room waits for the next batch.
+  std::vector<double> pending(radii.rbegin(), radii.rend());
+  std::int64_t created = 0;
+  int idle_batches = 0;
+  const double slab_volume = std::numbers::pi * spout * spout * (slab_top - slab_bottom);
+  while (!pending.empty()) {
     std::vector<PlacedSphere> in_slab;
-    for (const auto& sp : spheres_of(e))
-      if (sp.position.z() > slab_bottom - 2 * rmax) in_slab.push_back(sp);
+    if (e) {
+      for (const auto& sp : spheres_of(*e))
+        if (sp.position.z() > slab_bottom - 2 * rmax) in_slab.push_back(sp);
+    }
     // Aim at a quarter of the slab filled per batch: dense enough, and placement stays cheap.
-    const double slab_volume = std::numbers::pi * spout * spout * (slab_top - slab_bottom);
     std::vector<double> batch;
     double vol = 0.0;
-    while (next + batch.size() < radii.size() && vol < 0.25 * slab_volume) {
-      const double r = radii[next + batch.size()];
-      batch.push_back(r);
-      vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    while (!pending.empty() && vol < 0.25 * slab_volume) {
+      batch.push_back(pending.back());
+      pending.pop_back();
+      vol += 4.0 / 3.0 * std::numbers::pi * std::pow(batch.back(), 3);
     }
     auto placed = place_random_in_cylinder(spout, slab_bottom, slab_top, batch, in_slab, rng, 50);
-    auto particles = to_particles(placed, f.material, static_cast<std::int64_t>(next));
+    // Unplaced radii go back (place_random_in_cylinder keeps the order of those it placed).
+    std::vector<double> left;
+    std::size_t k = 0;
+    for (double r : batch) {
+      if (k < placed.size() && placed[k].radius == r) ++k;
+      else left.push_back(r);
+    }
+    pending.insert(pending.end(), left.rbegin(), left.rend());
+    auto particles = to_particles(placed, f.material, created);
+    created += static_cast<std::int64_t>(placed.size());
     for (auto& p : particles) p.velocity = Vec3(0.0, 0.0, -fall_speed);
-    next += batch.size();  // grains that found no room are skipped, not retried forever
-    e.add_particles(particles);
-    advance_counted(e, batch_interval, rep);
-    rep.maybe(e, SiloPhase::kFill, static_cast<double>(next), static_cast<double>(radii.size()),
-              0.0);
+    if (particles.empty()) {
+      if (++idle_batches > 1000 || !e)
+        throw io::InputError(fmt::format(
+            "{}: pluviation cannot place grains of radius up to {:.3g} m in the spout of radius "
+            "{:.3g} m; widen fill.spout_radius",
+            s.name, rmax, spout));
+    } else {
+      idle_batches = 0;
+      if (!e) {
+        spec.particles = particles;
+        e.emplace(spec);
+      } else {
+        e->add_particles(particles);
+      }
+    }
+    advance_counted(*e, batch_interval, rep);
+    rep.maybe(*e, SiloPhase::kFill, static_cast<double>(created),
+              static_cast<double>(radii.size()), 0.0);
   }
-  summary.particles_generated = e.particle_count();
-  summary.fill_time_s = e.time_s();
-  return e;
+  if (!e)
+    throw io::InputError(fmt::format("{}: pluviation placed no grain; check fill.spout_radius "
+                                     "and the radii against the silo",
+                                     s.name));
+  summary.particles_generated = e->particle_count();
+  summary.fill_time_s = e->time_s();
+  return std::move(*e);
 }
 
 double bed_top(const Engine& e) {
@@ -286,30 +329,34 @@ double bed_top(const Engine& e) {
   return top;
 }
 
-// Bulk porosity under the bed's mean height, from a coarse column grid of grain tops.
+// Bulk porosity under the bed's mean height. The top is taken per column of width about one
+// grain diameter (a column holds a grain centre), coarse but enough for a summary line; the
+// surface stage measures the bed properly.
 double bed_porosity(const Engine& e, double R) {
   const auto& ps = e.particles();
-  const int n = 24;
-  std::vector<double> top(n * n, 0.0);
-  double solid = 0.0;
+  double rmax = 0.0, solid = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    rmax = std::max(rmax, ps.radius[i]);
+    solid += 4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[i], 3);
+  }
+  if (ps.size() == 0) return 0.0;
+  const int n = std::max(1, static_cast<int>(R / rmax));
+  std::vector<double> top(static_cast<std::size_t>(n * n), -1.0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const auto& p = ps.position[i];
     const int ix = std::clamp(static_cast<int>((p.x() + R) / (2 * R) * n), 0, n - 1);
     const int iy = std::clamp(static_cast<int>((p.y() + R) / (2 * R) * n), 0, n - 1);
-    top[iy * n + ix] = std::max(top[iy * n + ix], p.z() + ps.radius[i]);
-    solid += 4.0 / 3.0 * std::numbers::pi * std::pow(ps.radius[i], 3);
+    auto& t = top[static_cast<std::size_t>(iy * n + ix)];
+    t = std::max(t, p.z() + ps.radius[i]);
   }
   double sum = 0.0;
   int count = 0;
-  for (int iy = 0; iy < n; ++iy)
-    for (int ix = 0; ix < n; ++ix) {
-      const double x = -R + (ix + 0.5) * 2 * R / n, y = -R + (iy + 0.5) * 2 * R / n;
-      if (x * x + y * y > R * R) continue;
-      sum += top[iy * n + ix];
+  for (double t : top)
+    if (t >= 0.0) {
+      sum += t;
       ++count;
     }
-  const double mean_height = count ? sum / count : 0.0;
-  const double bulk = std::numbers::pi * R * R * mean_height;
+  const double bulk = std::numbers::pi * R * R * (count ? sum / count : 0.0);
   return bulk > 0 ? 1.0 - solid / bulk : 0.0;
 }
 
