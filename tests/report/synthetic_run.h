@@ -49,8 +49,10 @@ inline io::Frame lattice_frame(const Profile& top, int f, double time_s) {
 inline double grain_mass() { return kDensity * 4.0 / 3.0 * std::numbers::pi * kGrain * kGrain * kGrain; }
 
 // Writes `path` with `frames` frames one second apart and a history every 0.1 s.
+// With `settle_clock`, the history starts with a settle phase on its own clock (0.1-0.9 s), and the
+// discharge clock restarts at 0, as the DEM driver writes it.
 inline void write_run(const std::string& path, const std::string& name, const io::Gate& gate,
-                      const Profile& top, int frames = 4) {
+                      const Profile& top, int frames = 4, bool settle_clock = false) {
   io::RunInfo info;
   info.scenario_name = name;
   info.scenario_text = "synthetic lattice bed for the report tests";
@@ -63,6 +65,12 @@ inline void write_run(const std::string& path, const std::string& name, const io
   std::vector<io::Frame> all;
   for (int f = 0; f < frames; ++f) all.push_back(lattice_frame(top, f, static_cast<double>(f)));
   io::SnapshotWriter w(path, info);
+  for (int i = 1; settle_clock && i <= 9; ++i) {
+    io::HistorySample h;
+    h.time_s = 0.1 * i;
+    h.mass_inside_kg = grain_mass() * static_cast<double>(all[0].size());
+    w.append_history(h);
+  }
   for (int f = 0; f < frames; ++f) {
     const double m0 = grain_mass() * static_cast<double>(all[static_cast<std::size_t>(f)].size());
     const double m1 = f + 1 < frames ? grain_mass() * static_cast<double>(all[static_cast<std::size_t>(f + 1)].size()) : m0;
@@ -91,7 +99,7 @@ inline void write_center_run(const std::string& path) {
     const double r = std::hypot(x, y) / kRadius;
     if (f == 0) return 0.33 - 0.06 * r;
     return 0.30 - 0.05 * f + 0.04 * f * (r - 2.0 / 3.0);
-  });
+  }, 4, true);
 }
 
 // Side discharge: a crater deepening over the gate at x = 0.2 m.

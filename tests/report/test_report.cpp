@@ -41,6 +41,20 @@ TEST_F(ReportFixture, WritesEveryPromisedFile) {
   EXPECT_EQ(summary().snapshots, 8u);
 }
 
+// The centre run's history restarts its clock at the discharge (after a settle phase): the
+// discharge curve is drawn on the discharge clock only, so its times never go back.
+TEST_F(ReportFixture, DischargeCurveUsesTheDischargeClock) {
+  std::istringstream data(read(out_dir() / "plots" / "discharge_s1.dat"));
+  double last = -1.0, t = 0.0;
+  int samples = 0;
+  for (std::string line; std::getline(data, line) && !line.empty(); ++samples) {
+    t = std::stod(line);
+    EXPECT_GE(t, last) << line;
+    last = t;
+  }
+  EXPECT_EQ(samples, 31);  // 0.0-3.0 s every 0.1 s
+}
+
 TEST_F(ReportFixture, HtmlIsSelfContained) {
   const std::string html = read(out_dir() / "index.html");
   EXPECT_THAT(html, Not(HasSubstr("http://")));

@@ -43,6 +43,15 @@ TEST_F(ReportFixture, CommandWritesTheReportAndPrintsWhere) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/tables/random_layouts.csv"));
 }
 
+TEST_F(ReportFixture, CommandTakesARelativeOutputFolder) {
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(work_dir());
+  const int rc = run_cli({"report", "center.h5", "-o", "relative/out", "--random-draws", "20", "-q"});
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(rc, app::kExitOk);
+  EXPECT_TRUE(std::filesystem::exists(work_dir() / "relative" / "out" / "plots" / "maps_s1.png"));
+}
+
 TEST_F(ReportFixture, CommandRejectsBadInputWithExit2) {
   testing::internal::CaptureStderr();
   EXPECT_EQ(run_cli({"report", (work_dir() / "missing.h5").string(), "-o", (work_dir() / "x").string()}),

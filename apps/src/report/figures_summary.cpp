@@ -96,7 +96,9 @@ std::optional<Figure> random_figure(const ReportData& d) {
 }
 
 std::optional<Figure> train_test_figure(const ReportData& d) {
-  const auto opt = d.optimal();
+  std::vector<const LayoutResult*> opt;
+  for (const auto& l : d.layouts)
+    if (l.file_train || l.file_test) opt.push_back(&l);
   bool any = false;
   std::string data;
   for (const LayoutResult* o : opt) {
@@ -118,7 +120,7 @@ std::optional<Figure> train_test_figure(const ReportData& d) {
       "'' using 3 lt 2 title 'held-out runs (layouts.json)', '' using 4 lt 3 title 'this report''s runs'\n",
       aggregate_short(objective));
   f.caption = fmt::format(
-      "Training against held-out error of the optimal layouts: the {} of the relative volume error [%] that "
+      "Training against held-out error of the layouts of layouts.json: the {} of the relative volume error [%] that "
       "`silosense optimize` measured on the runs it tuned the layouts on and on the runs it held out, beside "
       "this report's own evaluation. A held-out bar well above its training bar means the layout fits the "
       "training snapshots' grains, not the silo.",

@@ -77,7 +77,8 @@ std::string gp_style() {
 }
 
 std::string render_figure(const std::string& gnuplot, const std::string& plots_dir, const Figure& figure) {
-  const fs::path dir(plots_dir);
+  // Absolute: the child changes into the folder before it opens the log.
+  const fs::path dir = fs::absolute(plots_dir);
   fs::create_directories(dir);
   for (const auto& [name, content] : figure.data) write_text(dir / name, content);
   const fs::path png = dir / (figure.id + ".png");
@@ -104,8 +105,9 @@ std::string render_figure(const std::string& gnuplot, const std::string& plots_d
   const int spawn_rc = posix_spawn(&pid, gnuplot.c_str(), &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_rc != 0) {
-    throw io::RuntimeFailure(fmt::format("report: cannot start {} ({}); install the Debian package "
-                                         "gnuplot-nox", gnuplot, std::strerror(spawn_rc)));
+    throw io::RuntimeFailure(fmt::format("report: cannot run {} in {} ({}); is the folder writable, and is "
+                                         "gnuplot (Debian package gnuplot-nox) installed?",
+                                         gnuplot, dir.string(), std::strerror(spawn_rc)));
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {

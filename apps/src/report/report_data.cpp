@@ -41,6 +41,15 @@ ScenarioData load_scenario(const std::string& path, const ReportOptions& options
     s.is_run = true;
     s.silo = reader.info().silo;
     s.history = reader.history();
+    // A run whose clock restarts at the gate opening (time since discharge start, after a settle
+    // phase with its own clock) holds several time segments: the discharge is the last one, and
+    // the frames' times are on its clock.
+    for (std::size_t i = s.history.size(); i-- > 1;) {
+      if (s.history[i].time_s < s.history[i - 1].time_s) {
+        s.history.erase(s.history.begin(), s.history.begin() + static_cast<std::ptrdiff_t>(i));
+        break;
+      }
+    }
     s.name = reader.info().scenario_name.empty() ? stem : reader.info().scenario_name;
     const io::Frame f0 = reader.frame(0);
     double sum = 0.0;
@@ -202,8 +211,11 @@ ReportData build_report_data(const ReportOptions& options) {
         throw io::InputError(fmt::format("{}: layout '{}' is for a silo of radius {} m, the runs have {} m",
                                          path, l.name, l.silo_radius_m, R));
       }
-      const std::string label = l.name.rfind("optimized", 0) == 0 ? fmt::format("optimal k = {}", l.size()) : l.name;
-      LayoutResult r = evaluate(d, l, label, "optimal", rs.sensor);
+      // Only the optimizer's own layouts are "optimal"; anything else in the file (a heuristic that
+      // `evaluate --json` wrote beside them, a hand-made layout) is reported under its name.
+      const bool optimal = l.name.rfind("optimized", 0) == 0;
+      const std::string label = optimal ? fmt::format("optimal k = {}", l.size()) : l.name + " (layouts.json)";
+      LayoutResult r = evaluate(d, l, label, optimal ? "optimal" : "layouts.json", rs.sensor);
       if (i < d.file->layouts.size()) {
         r.file_train = d.file->layouts[i].train;
         r.file_test = d.file->layouts[i].test;

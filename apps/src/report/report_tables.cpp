@@ -210,12 +210,14 @@ std::optional<Table> random_table(const ReportData& d) {
 }
 
 std::optional<Table> train_test_table(const ReportData& d) {
-  const auto opt = d.optimal();
+  std::vector<const LayoutResult*> opt;
+  for (const auto& l : d.layouts)
+    if (l.file_train || l.file_test) opt.push_back(&l);
   if (opt.empty() || !d.file) return std::nullopt;
   Table t;
   t.id = "train_test";
   t.title = "Training against held-out error";
-  t.caption = fmt::format("The errors layouts.json records for each optimal layout on the runs it was tuned on "
+  t.caption = fmt::format("The errors layouts.json records for each of its layouts on the runs it was tuned on "
                           "({} snapshots) and on held-out runs ({} snapshots), objective {}, estimator {}; and this "
                           "report's evaluation on its own inputs.",
                           d.file->train_snapshots, d.file->test_snapshots, d.file->objective, d.file->estimator);
