@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Builds the tests with AddressSanitizer + UndefinedBehaviorSanitizer into build-asan/ and runs
-# the unit tests there.
+# the unit tests there. Debug at -O1: the fastest build that still runs the tests quickly.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
-cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILOSENSE_SANITIZE=ON \
-  -DSILOSENSE_BUILD_BENCH=OFF > /dev/null
-cmake --build "$root/build-asan" -j "$(nproc 2>/dev/null || echo 2)"
-ASAN_OPTIONS=detect_leaks=1 ctest --test-dir "$root/build-asan" -L unit --output-on-failure \
-  -j "$(nproc 2>/dev/null || echo 2)"
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1" \
+  -DSILOSENSE_SANITIZE=ON -DSILOSENSE_BUILD_BENCH=OFF > /dev/null
+cmake --build "$root/build-asan" -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir "$root/build-asan" -L unit --output-on-failure -j "$jobs"

@@ -392,9 +392,12 @@ SiloRunSummary run_silo(const SiloScenario& s, io::SnapshotWriter& writer,
   const std::int64_t step_settle0 = e.step_index();
   const double chunk = std::max(0.01, 50 * e.time_step_s());
   bool settled = false;
+  // Settling samples are written once the gate-opening time is known: the history runs on the
+  // discharge clock, negative before the gates open.
+  std::vector<io::HistorySample> settle_history;
   while (e.time_s() - t_settle0 < st.max_time_s) {
     advance_counted(e, chunk, rep);
-    writer.append_history(e.history_sample());
+    settle_history.push_back(e.history_sample());
     const double ke_per = e.energy().kinetic_j / std::max<std::size_t>(1, e.particle_count());
     const bool mr_ok = e.mechanical_ratio() <= st.mechanical_ratio;
     const bool ke_ok = st.kinetic_energy_per_particle_j > 0.0 &&
@@ -419,6 +422,10 @@ SiloRunSummary run_silo(const SiloScenario& s, io::SnapshotWriter& writer,
   const DischargeSpec& ds = s.silo.discharge;
   e.set_local_damping(0.0);
   const double t_open = e.time_s();
+  for (auto h : settle_history) {
+    h.time_s -= t_open;
+    writer.append_history(h);
+  }
   const double removed0 = e.removed_mass_kg();
   const double exit_z = g.floor_z_m - 4.0 * s.silo.fill.radius_max_m;
   std::vector<bool> opened(g.gates.size(), false);
