@@ -58,7 +58,7 @@ TEST(SiloSpec, PresetValuesReachTheSpec) {
   EXPECT_NEAR(s.silo.geometry.gates[0].center_x_m, -0.17, 1e-12);
   EXPECT_NEAR(s.silo.geometry.gates[0].center_y_m, 0.0, 1e-12);
   EXPECT_EQ(s.silo.fill.particles, 4000);
-  EXPECT_EQ(s.silo.discharge.snapshot_mass_fractions.size(), 6u);
+  EXPECT_EQ(s.silo.discharge.snapshot_mass_fractions.size(), 5u);
   EXPECT_TRUE(s.silo.warnings.empty());
 }
 
