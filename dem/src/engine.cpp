@@ -88,6 +88,23 @@ void check_run(const RunSettings& r, io::Problems& problems) {
 
 }  // namespace
 
+void init_particle(ParticleStore& p, std::size_t i, const ParticleSpec& q, std::int32_t material,
+                   double density, std::int64_t id) {
+  const double mass = density * 4.0 / 3.0 * std::numbers::pi * q.radius * q.radius * q.radius;
+  p.position[i] = q.position;
+  p.velocity[i] = q.velocity;
+  p.angular_velocity[i] = q.angular_velocity;
+  p.velocity_pred[i] = q.velocity;
+  p.angular_velocity_pred[i] = q.angular_velocity;
+  p.force[i].setZero();
+  p.torque[i].setZero();
+  p.radius[i] = q.radius;
+  p.inv_mass[i] = 1.0 / mass;
+  p.inv_inertia[i] = 1.0 / (0.4 * mass * q.radius * q.radius);
+  p.material[i] = material;
+  p.id[i] = id;
+}
+
 std::vector<std::string> contact_model_names() {
   std::vector<std::string> out;
   for (const auto& e : model_table()) out.emplace_back(e.name);
@@ -151,19 +168,7 @@ Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
     }
     const std::int64_t id = q.id >= 0 ? q.id : static_cast<std::int64_t>(i);
     if (!ids.insert(id).second) problems.add(fmt::format("particle[{}].id = {} is used twice", i, id));
-    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * q.radius * q.radius * q.radius;
-    p.position[i] = q.position;
-    p.velocity[i] = q.velocity;
-    p.angular_velocity[i] = q.angular_velocity;
-    p.velocity_pred[i] = q.velocity;
-    p.angular_velocity_pred[i] = q.angular_velocity;
-    p.force[i].setZero();
-    p.torque[i].setZero();
-    p.radius[i] = q.radius;
-    p.inv_mass[i] = 1.0 / mass;
-    p.inv_inertia[i] = 1.0 / (0.4 * mass * q.radius * q.radius);
-    p.material[i] = it->second;
-    p.id[i] = id;
+    init_particle(p, i, q, it->second, m.density, id);
     used_materials.insert(it->second);
   }
 

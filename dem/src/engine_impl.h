@@ -18,6 +18,11 @@ using AnyContactLoop =
     std::variant<ContactLoop<LinearPfc>, ContactLoop<HertzMindlin>,
                  ContactLoop<WithRollingEpsd<LinearPfc>>, ContactLoop<WithRollingEpsd<HertzMindlin>>>;
 
+// Writes particle i of the store from its spec: state at rest of forces, mass and inertia of a
+// solid sphere of the material's density. Shared by the constructor and add_particles.
+void init_particle(ParticleStore& p, std::size_t i, const ParticleSpec& q, std::int32_t material,
+                   double density, std::int64_t id);
+
 struct Engine::Impl {
   EngineState s;
   std::optional<AnyContactLoop> loop;

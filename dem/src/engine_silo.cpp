@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
 #include <set>
 
 #include "engine_impl.h"
@@ -30,20 +29,8 @@ void Engine::add_particles(const std::vector<ParticleSpec>& particles) {
                                k, q.id, q.material, q.radius));
       continue;
     }
-    const double mass = s.materials[static_cast<std::size_t>(mat)].density * 4.0 / 3.0 *
-                        std::numbers::pi * q.radius * q.radius * q.radius;
-    p.position[i] = q.position;
-    p.velocity[i] = q.velocity;
-    p.angular_velocity[i] = q.angular_velocity;
-    p.velocity_pred[i] = q.velocity;
-    p.angular_velocity_pred[i] = q.angular_velocity;
-    p.force[i] = mass * s.gravity;
-    p.torque[i].setZero();
-    p.radius[i] = q.radius;
-    p.inv_mass[i] = 1.0 / mass;
-    p.inv_inertia[i] = 1.0 / (0.4 * mass * q.radius * q.radius);
-    p.material[i] = mat;
-    p.id[i] = q.id;
+    init_particle(p, i, q, mat, s.materials[static_cast<std::size_t>(mat)].density, q.id);
+    p.force[i] = s.gravity / p.inv_mass[i];
   }
   problems.throw_if_any();
   // The new grains' forces start as their weight (set above); the next step computes contacts.
