@@ -15,7 +15,7 @@ silosense_warnings(silosense)
 file(GLOB calibrate_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/calibrate/*.cpp)
 add_library(silosense_calibrate STATIC ${calibrate_sources})
 target_include_directories(silosense_calibrate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(silosense_calibrate PUBLIC silosense::dem silosense::io
+target_link_libraries(silosense_calibrate PUBLIC silosense::dem silosense::io silosense::surface
                       PRIVATE NLopt::nlopt fmt::fmt)
 silosense_warnings(silosense_calibrate)
 target_link_libraries(silosense PRIVATE silosense_calibrate)

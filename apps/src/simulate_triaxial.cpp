@@ -52,12 +52,16 @@ std::string summary_json(const dem::TriaxialScenario& s, const dem::TriaxialResu
       "  \"axial_stress_consolidated_pa\": {:.9g},\n  \"radial_stress_consolidated_pa\": {:.9g},\n"
       "  \"length0_m\": {:.9g},\n  \"radius0_m\": {:.9g},\n  \"young_modulus_pa\": {:.9g},\n"
       "  \"young_modulus_reload_pa\": {:.9g},\n  \"poisson_ratio\": {:.6g},\n"
+      "  \"loading_fit_window\": [{:.6g}, {:.6g}],\n  \"young_modulus_loading_pa\": {:.9g},\n"
+      "  \"poisson_ratio_loading\": {:.6g},\n"
       "  \"peak_deviatoric_stress_pa\": {:.9g},\n  \"max_confining_error\": {:.6g},\n"
       "  \"time_step_s\": {:.6g},\n  \"steps\": {},\n  \"wall_time_s\": {:.3f}\n}}\n",
       s.name, r.particles, r.radius_scale, r.sample_porosity, s.loading.confining_stress_pa,
       r.consolidated ? "true" : "false", r.consolidation_time_s, r.axial_stress_consolidated_pa,
       r.radial_stress_consolidated_pa, r.length0_m, r.radius0_m, r.young_modulus_pa,
-      r.young_modulus_reload_pa, r.poisson_ratio, r.peak_deviatoric_stress_pa,
+      r.young_modulus_reload_pa, r.poisson_ratio, s.loading.loading_fit_from,
+      s.loading.loading_fit_to, r.young_modulus_loading_pa, r.poisson_ratio_loading,
+      r.peak_deviatoric_stress_pa,
       r.max_confining_error, r.time_step_s, r.steps, r.wall_time_s);
 }
 
@@ -117,9 +121,12 @@ int simulate_triaxial(const io::TomlDocument& doc, const std::string& output, in
     fmt::print(stderr, "warning: figure skipped: {}\n", e.what());
   }
   fmt::print("{}\n", r.message);
-  fmt::print("E (unload) = {:.4g} GPa, E (reload) = {:.4g} GPa, nu = {:.3f}, peak deviatoric "
+  fmt::print("E (unload) = {:.4g} GPa, E (reload) = {:.4g} GPa, nu = {:.3f}; first loading "
+             "{:.3g}-{:.3g} %: E = {:.4g} GPa, nu = {:.3f}; peak deviatoric "
              "stress = {:.4g} kPa; porosity {:.3f}; {} steps of {:.3g} s in {:.1f} s wall time\n",
              1e-9 * r.young_modulus_pa, 1e-9 * r.young_modulus_reload_pa, r.poisson_ratio,
+             100.0 * scenario.loading.loading_fit_from, 100.0 * scenario.loading.loading_fit_to,
+             1e-9 * r.young_modulus_loading_pa, r.poisson_ratio_loading,
              1e-3 * r.peak_deviatoric_stress_pa, r.sample_porosity, r.steps, r.time_step_s,
              r.wall_time_s);
   fmt::print("-> {}.csv, {}.json, {}\n", (dir / id).string(), (dir / id).string(), figure);

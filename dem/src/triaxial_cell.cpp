@@ -132,6 +132,19 @@ SegmentFit fit_segment(const std::vector<TriaxialSample>& samples, int segment, 
   return {fitted_slope(ea, sd), fitted_slope(ea, ev), true};
 }
 
+// Slopes over an axial-strain window of segment 0 (the first loading), nothing skipped.
+SegmentFit fit_window(const std::vector<TriaxialSample>& samples, double from, double to) {
+  std::vector<double> ea, sd, ev;
+  for (const auto& s : samples)
+    if (s.segment == 0 && s.axial_strain >= from && s.axial_strain <= to) {
+      ea.push_back(s.axial_strain);
+      sd.push_back(s.deviatoric_stress_pa());
+      ev.push_back(s.volumetric_strain);
+    }
+  if (ea.size() < 5) return {};
+  return {fitted_slope(ea, sd), fitted_slope(ea, ev), true};
+}
+
 
 // Both servos until the 100-step mean stresses are within tolerance (PFC's iterate).
 template <class Report>
@@ -323,6 +336,14 @@ TriaxialResult run_triaxial_cell(SystemSpec spec, const TriaxialLoading& l,
       if (reload.ok) r.young_modulus_reload_pa = reload.modulus;
     }
     break;
+  }
+  const auto loading = fit_window(r.samples, l.loading_fit_from, l.loading_fit_to);
+  if (loading.ok) {
+    r.young_modulus_loading_pa = loading.modulus;
+    r.poisson_ratio_loading = 0.5 * (1.0 - loading.dilatancy);
+    fit_note += fmt::format("; loading {:.3g}-{:.3g} %: E = {:.4g} GPa, nu = {:.3f}",
+                            100.0 * l.loading_fit_from, 100.0 * l.loading_fit_to,
+                            1e-9 * r.young_modulus_loading_pa, r.poisson_ratio_loading);
   }
   r.steps = e.step_index();
   r.wall_time_s = wall_time();

@@ -94,6 +94,15 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
         prev = l.strain_path[k];
       }
     }
+    if (auto w = t->numbers("loading_fit_window", Range::open(0.0, 0.5))) {
+      if (w->size() != 2 || !((*w)[0] < (*w)[1]))
+        t->problem("loading_fit_window",
+                   "needs two increasing axial strains [from, to], e.g. [0.0006, 0.0016]");
+      else {
+        l.loading_fit_from = (*w)[0];
+        l.loading_fit_to = (*w)[1];
+      }
+    }
     l.consolidation_friction = t->optional_number("consolidation_friction", Range::non_negative());
     l.record_every_steps = static_cast<int>(t->integer("record_every_steps", l.record_every_steps,
                                                        1, 1 << 30));

@@ -220,5 +220,32 @@ TEST(CalibrationSpec, ReadsLevelsInTheThesisTableForm) {
   }
 }
 
+// Seeds: whole, distinct numbers; the log's header names them, so a resume with other seeds is
+// refused; a heap fit is chosen with fit = "heap".
+TEST(CalibrationSpec, SeedsAndHeapFit) {
+  const std::string dir = ::testing::TempDir();
+  write_file(dir + "silo.toml", kSilo);
+  const std::string head = "scenario = \"silo.toml\"\n";
+  const std::string tail = "[[parameter]]\nname = \"particle_friction\"\nmin = 0.1\nmax = 0.7\n"
+                           "[target]\nkind = \"angle_of_repose\"\nangle_deg = 25.0\nfit = \"heap\"\n";
+  write_file(dir + "seeds.toml", head + "seeds = [3, 1, 2]\n" + tail);
+  const auto spec = read_calibration_spec(dir + "seeds.toml");
+  EXPECT_EQ(spec.seeds, (std::vector<std::uint64_t>{3, 1, 2}));
+  EXPECT_EQ(spec.target.fit, "heap");
+  EXPECT_EQ(log_header(spec), "index,particle_friction,measured_mean_of_seeds_3_1_2,misfit,wall_time_s,status\n");
+  write_file(dir + "seeds.toml", head + tail);
+  EXPECT_EQ(log_header(read_calibration_spec(dir + "seeds.toml")),
+            "index,particle_friction,measured,misfit,wall_time_s,status\n");
+  for (const char* bad : {"seeds = [1.5]\n", "seeds = [2, 2]\n", "seeds = []\n", "seeds = [-1]\n"}) {
+    write_file(dir + "seeds.toml", head + bad + tail);
+    try {
+      read_calibration_spec(dir + "seeds.toml");
+      ADD_FAILURE() << "expected io::InputError for " << bad;
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("seeds"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace silosense::calibrate

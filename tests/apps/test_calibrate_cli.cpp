@@ -88,6 +88,15 @@ TEST(CalibrateCli, BadInputNamesTheKeyAndExits2) {
   EXPECT_NE(r.err.find("\"scenario\" is missing"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("[[parameter]]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("discharge_rate_kg_s"), std::string::npos) << r.err;
+
+  write_text(temp_path("bad_fit.toml"),
+             "scenario = \"tiny_silo.toml\"\n[[parameter]]\nname = \"particle_friction\"\nmin = 0.2\n"
+             "max = 0.8\n[target]\nkind = \"angle_of_repose\"\nangle_deg = 25.0\nfit = \"cone\"\n");
+  r = run_silosense(fmt::format("calibrate {} -o {}", quoted(temp_path("bad_fit.toml")),
+                                quoted(temp_path("out"))));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("fit"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("heap"), std::string::npos) << r.err;
 }
 
 TEST(CalibrateCli, TinySiloDischargeRateResumes) {

@@ -4,5 +4,5 @@ silosense_test(dem_silo_run_test SOURCES test_silo_run.cpp LIBS silosense::dem L
                TIMEOUT 900)
 # Validation against published figures (docs/validation.md): angle of repose of a corn heap.
 # About 2-3 CPU-minutes, so it is a long test (cmake -DSILOSENSE_LONG_TESTS=ON).
-silosense_test(dem_repose_test SOURCES test_repose.cpp LIBS silosense::dem LABEL long
+silosense_test(dem_repose_test SOURCES test_repose.cpp LIBS silosense::dem silosense::surface LABEL long
                TIMEOUT 1800)

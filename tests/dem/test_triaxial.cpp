@@ -65,6 +65,10 @@ TEST(Triaxial, SimpleCubicLatticeModulusFrictionless) {
   EXPECT_NEAR(res.young_modulus_pa, ref, 0.05 * ref);
   // Uniaxial strain: no lateral motion, so eps_v = eps_a and nu = 0.
   EXPECT_NEAR(res.poisson_ratio, 0.0, 0.01);
+  // The thesis-style fit over 0.06-0.16 % of the first loading sees the same elastic lattice.
+  report("lattice E, first loading 0.06-0.16 % [Pa]", res.young_modulus_loading_pa, ref);
+  EXPECT_NEAR(res.young_modulus_loading_pa, ref, 0.05 * ref);
+  EXPECT_NEAR(res.poisson_ratio_loading, 0.0, 0.01);
 }
 
 TEST(Triaxial, SimpleCubicLatticeModulusFrictional) {

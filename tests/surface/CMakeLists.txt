@@ -1,5 +1,5 @@
 silosense_test(surface_verification_tests
-  SOURCES test_tin_volume.cpp test_lattice_volume.cpp
+  SOURCES test_tin_volume.cpp test_lattice_volume.cpp test_heap_angle.cpp
   LIBS silosense::surface
   LABEL verification)
 silosense_test(surface_unit_tests

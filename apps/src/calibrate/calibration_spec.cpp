@@ -174,6 +174,20 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   spec.max_evaluations = static_cast<int>(root.integer("max_evaluations", 10, 1, 100000));
   spec.initial_step = root.number("initial_step", 0.25, Range{0.0, 1.0, true, false});
   spec.xtol = root.number("xtol", 1e-3, Range::open(0.0, 1.0));
+  if (auto seeds = root.numbers("seeds", Range::closed(0.0, 9007199254740992.0))) {
+    for (double v : *seeds) {
+      if (v != std::floor(v)) {
+        root.problem("seeds", fmt::format("{:g} is not a whole number; seeds are fill seeds, e.g. "
+                                          "[1, 2, 3]", v));
+        continue;
+      }
+      const auto seed = static_cast<std::uint64_t>(v);
+      if (std::find(spec.seeds.begin(), spec.seeds.end(), seed) != spec.seeds.end())
+        root.problem("seeds", fmt::format("seed {} is listed twice", seed));
+      spec.seeds.push_back(seed);
+    }
+    if (seeds->empty()) root.problem("seeds", "is empty; leave it out to use the scenario's seed");
+  }
   auto params = root.array_of_tables("parameter");
   if (params.empty())
     root.problem("parameter", fmt::format("no [[parameter]]; name at least one of: {}",
@@ -209,6 +223,7 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
       g.kind = Target::Kind::kAngleOfRepose;
       g.angle_deg = t->required_number("angle_deg", Range::open(0.0, 90.0), "deg", 30.0);
       g.surface = t->choice("surface", "settled", {"settled", "final"});
+      g.fit = t->choice("fit", "rings", {"rings", "heap"});
     }
     t->finish();
   } else {

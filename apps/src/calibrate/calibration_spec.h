@@ -2,6 +2,7 @@
 // A calibration file (TOML): the silo scenario to rerun, the material parameters to fit with
 // their bounds, the measured target and the NLopt settings (docs/validation.md, "Calibration").
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct Target {
   // Angle of repose [deg] of the settled bed ("settled") or of the heap left at the end ("final").
   double angle_deg = 0.0;
   std::string surface = "settled";
+  // "rings": a bed spanning the silo (grain tops in rings of 0.1-0.9 R); "heap": a free heap on
+  // the floor (height-field flank fit, surface::measure_heap_angle).
+  std::string fit = "rings";
 };
 
 struct CalibrationSpec {
@@ -52,6 +56,10 @@ struct CalibrationSpec {
   Target target;
   std::string algorithm = "bobyqa";  // bobyqa | cobyla | neldermead
   int max_evaluations = 10;
+  // Fill seeds: each evaluation runs the scenario once per seed and averages what it measures
+  // (the heap angle or the rate of one fill scatters by a degree or a few per cent). Empty: the
+  // scenario's own seed, one run.
+  std::vector<std::uint64_t> seeds;
   double initial_step = 0.25;  // fraction of each parameter's range
   double xtol = 1e-3;          // relative to the range
 };

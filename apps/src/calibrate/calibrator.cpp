@@ -1,6 +1,7 @@
 #include "calibrate/calibrator.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -131,7 +132,10 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const std::vector
 std::string log_header(const CalibrationSpec& spec) {
   std::string h = "index";
   for (const auto& p : spec.parameters) h += "," + p.name;
-  return h + ",measured,misfit,wall_time_s,status\n";
+  // With seeds the column names them, so a resume with other seeds is refused by the header.
+  std::string measured = "measured";
+  if (!spec.seeds.empty()) measured += "_mean_of_seeds_" + fmt::format("{}", fmt::join(spec.seeds, "_"));
+  return h + "," + measured + ",misfit,wall_time_s,status\n";
 }
 
 std::string log_row(const Evaluation& e) {

@@ -9,6 +9,7 @@
 
 #include "calibrate/surface_measure.h"
 #include "silosense/dem/triaxial.h"
+#include "silosense/surface/heap_angle.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/snapshot_file.h"
 
@@ -72,6 +73,61 @@ double fitted_flow_rate(const std::vector<io::HistorySample>& history, double in
   return t.size() >= 3 ? -dem::fitted_slope(t, m) : fallback;
 }
 
+// What one run gives, before the misfit: {rate}, {angle} or the levels (point-major, then
+// time). Runs of several seeds are averaged element by element.
+struct Measurement {
+  std::vector<double> values;
+  std::string status = "ok";
+};
+
+Measurement measure_run(const CalibrationSpec& spec, const dem::SiloScenario& scenario,
+                        const std::string& run, int threads) {
+  Measurement m;
+  const Target& t = spec.target;
+  dem::SiloRunSummary summary;
+  {
+    io::SnapshotWriter writer(run, dem::silo_run_info(scenario));
+    dem::SiloRunOptions options;
+    options.threads = threads;
+    summary = dem::run_silo(scenario, writer, options);
+  }
+  const double floor_z = scenario.silo.geometry.floor_z_m;
+  io::SnapshotReader reader(run);
+  if (t.kind == Target::Kind::kDischargeRate) {
+    m.values = {fitted_flow_rate(reader.history(), summary.initial_mass_kg,
+                                 summary.mean_flow_rate_kg_s)};
+    if (summary.end == dem::DischargeEnd::kJammed) m.status = "jammed";
+  } else if (t.kind == Target::Kind::kAngleOfRepose) {
+    const auto frame = reader.frame(t.surface == "settled" ? 0 : reader.frame_count() - 1);
+    double angle = 0.0;
+    if (t.fit == "heap") {
+      try {
+        angle = surface::measure_heap_angle(frame, *reader.info().silo).angle_deg;
+      } catch (const io::InputError& err) {
+        m.status = err.what();
+      }
+    } else {
+      angle = repose_angle_deg(frame, scenario.silo.geometry.radius_m, floor_z);
+      if (angle == 0.0)
+        m.status = fmt::format("fewer than 3 rings of grains between 0.1 R and 0.9 R in the {} "
+                               "frame ({} grains): no surface line to fit",
+                               t.surface, frame.size());
+    }
+    m.values = {angle};
+  } else {
+    for (std::size_t p = 0; p < t.points.size(); ++p)
+      for (std::size_t j = 0; j < t.times_s.size(); ++j) {
+        const std::size_t k = nearest_frame(reader, t.times_s[j]);
+        if (std::abs(reader.frames()[k].time_s - t.times_s[j]) > 0.05)
+          m.status = fmt::format("no frame near t = {:g} s (the discharge ended at {:.3g} s)",
+                                 t.times_s[j], summary.discharge_time_s);
+        const auto frame = reader.frame(k);
+        m.values.push_back(surface_level(frame, t.points[p].x_m, t.points[p].y_m, t.footprint_m, floor_z));
+      }
+  }
+  return m;
+}
+
 }  // namespace
 
 Evaluation SiloEvaluator::operator()(int index, const std::vector<double>& values) const {
@@ -79,53 +135,44 @@ Evaluation SiloEvaluator::operator()(int index, const std::vector<double>& value
   Evaluation e;
   e.index = index;
   e.parameters = values;
-  const auto scenario = substituted_scenario(spec_, values);
-  const std::string run = (fs::path(runs_dir_) / fmt::format("eval_{:03d}.h5", index)).string();
+  const auto base = substituted_scenario(spec_, values);
   const Target& t = spec_.target;
+  // One run per fill seed (the scenario's own when none are listed).
+  std::vector<std::uint64_t> seeds = spec_.seeds;
+  if (seeds.empty()) seeds.push_back(base.silo.fill.seed);
+  std::vector<double> mean;
+  std::vector<std::string> runs;
   try {
-    dem::SiloRunSummary summary;
-    {
-      io::SnapshotWriter writer(run, dem::silo_run_info(scenario));
-      dem::SiloRunOptions options;
-      options.threads = threads_;
-      summary = dem::run_silo(scenario, writer, options);
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      auto scenario = base;
+      scenario.silo.fill.seed = seeds[k];
+      runs.push_back((fs::path(runs_dir_) /
+                      (spec_.seeds.empty() ? fmt::format("eval_{:03d}.h5", index)
+                                           : fmt::format("eval_{:03d}_seed{}.h5", index, seeds[k])))
+                         .string());
+      const Measurement m = measure_run(spec_, scenario, runs.back(), threads_);
+      if (m.status != "ok" && e.status == "ok")
+        e.status = seeds.size() > 1 ? fmt::format("seed {}: {}", seeds[k], m.status) : m.status;
+      if (mean.empty()) mean.assign(m.values.size(), 0.0);
+      for (std::size_t q = 0; q < mean.size(); ++q)
+        mean[q] += m.values[q] / static_cast<double>(seeds.size());
     }
-    const double floor_z = scenario.silo.geometry.floor_z_m;
     if (t.kind == Target::Kind::kDischargeRate) {
-      io::SnapshotReader reader(run);
-      e.measured = fitted_flow_rate(reader.history(), summary.initial_mass_kg,
-                                    summary.mean_flow_rate_kg_s);
+      e.measured = mean[0];
       e.misfit = std::abs(e.measured - t.discharge_rate_kg_s) / t.discharge_rate_kg_s;
-      if (summary.end == dem::DischargeEnd::kJammed) e.status = "jammed";
+    } else if (t.kind == Target::Kind::kAngleOfRepose) {
+      e.measured = mean[0];
+      e.misfit = std::abs(e.measured - t.angle_deg);
     } else {
-      io::SnapshotReader reader(run);
-      if (t.kind == Target::Kind::kAngleOfRepose) {
-        const auto frame = reader.frame(t.surface == "settled" ? 0 : reader.frame_count() - 1);
-        e.measured = repose_angle_deg(frame, scenario.silo.geometry.radius_m, floor_z);
-        e.misfit = std::abs(e.measured - t.angle_deg);
-        if (e.measured == 0.0)
-          e.status = fmt::format("fewer than 3 rings of grains between 0.1 R and 0.9 R in the {} "
-                                 "frame ({} grains): no surface line to fit",
-                                 t.surface, frame.size());
-      } else {
-        double sum = 0.0;
-        std::size_t n = 0;
-        for (std::size_t j = 0; j < t.times_s.size(); ++j) {
-          const std::size_t k = nearest_frame(reader, t.times_s[j]);
-          if (std::abs(reader.frames()[k].time_s - t.times_s[j]) > 0.05)
-            e.status = fmt::format("no frame near t = {:g} s (the discharge ended at {:.3g} s)",
-                                   t.times_s[j], summary.discharge_time_s);
-          const auto frame = reader.frame(k);
-          for (std::size_t p = 0; p < t.points.size(); ++p) {
-            const double h = surface_level(frame, t.points[p].x_m, t.points[p].y_m, t.footprint_m, floor_z);
-            const double d = h - t.levels_m[p][j];
-            sum += d * d;
-            ++n;
-          }
+      double sum = 0.0;
+      std::size_t q = 0;
+      for (std::size_t p = 0; p < t.points.size(); ++p)
+        for (std::size_t j = 0; j < t.times_s.size(); ++j, ++q) {
+          const double d = mean[q] - t.levels_m[p][j];
+          sum += d * d;
         }
-        e.measured = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
-        e.misfit = e.measured;
-      }
+      e.measured = q ? std::sqrt(sum / static_cast<double>(q)) : 0.0;
+      e.misfit = e.measured;
     }
   } catch (const io::RuntimeFailure& failure) {
     // A parameter set the engine cannot run (a guard tripped): a penalty, and the search goes on.
@@ -135,8 +182,10 @@ Evaluation SiloEvaluator::operator()(int index, const std::vector<double>& value
   }
   if (!keep_runs_) {
     std::error_code ec;
-    fs::remove(run, ec);
-    fs::remove(fs::path(run).replace_extension(".xmf"), ec);
+    for (const auto& run : runs) {
+      fs::remove(run, ec);
+      fs::remove(fs::path(run).replace_extension(".xmf"), ec);
+    }
   }
   e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return e;
