@@ -9,6 +9,12 @@ function(silosense_test name)
   if(T_LABEL STREQUAL "long" AND NOT SILOSENSE_LONG_TESTS)
     return()
   endif()
+  # SILOSENSE_TEST_LABELS (a list, e.g. "unit"): only those tests are built and registered (the
+  # sanitizer build of .ci/run runs the unit tests alone and need not compile the rest).
+  if(SILOSENSE_TEST_LABELS AND NOT T_LABEL IN_LIST SILOSENSE_TEST_LABELS)
+    return()
+  endif()
+  set_property(GLOBAL APPEND PROPERTY SILOSENSE_TEST_TARGETS ${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()

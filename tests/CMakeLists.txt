@@ -5,3 +5,10 @@ foreach(dir io dem surface optimize apps report)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# `cmake --build BUILD --target silosense_tests` builds the test executables (and what they
+# depend on) without the benchmarks or anything else.
+get_property(silosense_test_targets GLOBAL PROPERTY SILOSENSE_TEST_TARGETS)
+add_custom_target(silosense_tests)
+if(silosense_test_targets)
+  add_dependencies(silosense_tests ${silosense_test_targets})
+endif()

@@ -1,13 +1,19 @@
 # Tests that drive the built silosense binary (bin/silosense), so they depend on it.
 silosense_test(apps_import_inspect_test SOURCES test_import_inspect.cpp
                LIBS silosense::io ZLIB::ZLIB LABEL unit)
-add_dependencies(apps_import_inspect_test silosense)
+if(TARGET apps_import_inspect_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(apps_import_inspect_test silosense)
+endif()
 # An outside reader (Debian's python3 with h5py) checks the documented file layout.
 silosense_test(apps_snapshot_h5py_test SOURCES test_snapshot_h5py.cpp
                LIBS silosense::io ZLIB::ZLIB LABEL unit)
-add_dependencies(apps_snapshot_h5py_test silosense)
+if(TARGET apps_snapshot_h5py_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(apps_snapshot_h5py_test silosense)
+endif()
 # Kill-and-resume of a small silo run (SIGKILL, then simulate --resume).
 silosense_test(apps_simulate_resume_test SOURCES test_simulate_resume.cpp
                LIBS silosense::io LABEL regression TIMEOUT 600)
-add_dependencies(apps_simulate_resume_test silosense)
+if(TARGET apps_simulate_resume_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(apps_simulate_resume_test silosense)
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cmake)

@@ -4,4 +4,6 @@ silosense_test(apps_calibrate_test SOURCES test_calibrate.cpp LIBS silosense_cal
                LABEL verification TIMEOUT 120)
 silosense_test(apps_calibrate_cli_test SOURCES test_calibrate_cli.cpp LIBS fmt::fmt
                LABEL regression TIMEOUT 300)
-add_dependencies(apps_calibrate_cli_test silosense)
+if(TARGET apps_calibrate_cli_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(apps_calibrate_cli_test silosense)
+endif()

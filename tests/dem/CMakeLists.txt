@@ -7,5 +7,7 @@ silosense_test(dem_rolling_tests SOURCES rolling_test.cpp LIBS silosense::dem LA
 silosense_test(dem_many_body_tests SOURCES many_body_test.cpp LIBS silosense::dem LABEL verification)
 include(${CMAKE_CURRENT_SOURCE_DIR}/silo.cmake)
 silosense_test(dem_scenario_tests SOURCES scenario_drop_test.cpp LIBS silosense::dem silosense::io LABEL verification)
-target_compile_definitions(dem_scenario_tests PRIVATE DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(TARGET dem_scenario_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_compile_definitions(dem_scenario_tests PRIVATE DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/triaxial.cmake)

@@ -5,4 +5,6 @@ silosense_test(io_lammps_dump_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_lammps
 # Damages files through the HDF5 C API itself, to write what our writer never would.
 silosense_test(io_snapshot_rejects_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_rejects.cpp
                LIBS silosense::io ${HDF5_C_LIBRARIES} LABEL unit)
-target_include_directories(io_snapshot_rejects_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+if(TARGET io_snapshot_rejects_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(io_snapshot_rejects_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+endif()

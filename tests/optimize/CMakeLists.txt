@@ -6,7 +6,9 @@ silosense_test(optimize_unit_tests
   LIBS silosense::optimize fmt::fmt
   LABEL unit)
 # White-box: the geometry helpers are private to the module.
-target_include_directories(optimize_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/optimize/src)
+if(TARGET optimize_unit_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(optimize_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/optimize/src)
+endif()
 silosense_test(optimize_verification_tests
   SOURCES test_estimator_verification.cpp test_search_verification.cpp
   LIBS silosense::optimize fmt::fmt
@@ -22,5 +24,9 @@ silosense_test(optimize_cli_tests
   LIBS silosense::optimize silosense::surface fmt::fmt
   LABEL regression
   TIMEOUT 300)
-target_include_directories(optimize_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/apps)
-add_dependencies(optimize_cli_tests silosense)
+if(TARGET optimize_cli_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(optimize_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/apps)
+endif()
+if(TARGET optimize_cli_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(optimize_cli_tests silosense)
+endif()

@@ -6,7 +6,9 @@ silosense_test(report_unit_tests
   SOURCES test_report_units.cpp ${report_sources}
   LIBS ${report_libs}
   LABEL unit)
-target_include_directories(report_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src)
+if(TARGET report_unit_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(report_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src)
+endif()
 
 # One program, so the synthetic runs, the search and the report are built once for all its tests.
 silosense_test(report_regression_tests
@@ -14,4 +16,6 @@ silosense_test(report_regression_tests
           ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp
   LIBS ${report_libs}
   LABEL regression)
-target_include_directories(report_regression_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET report_regression_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(report_regression_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

@@ -12,4 +12,6 @@ silosense_test(surface_command_tests
           ${PROJECT_SOURCE_DIR}/apps/src/cmd_sensors.cpp ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp
   LIBS silosense::surface silosense::io CLI11::CLI11 fmt::fmt
   LABEL regression)
-target_include_directories(surface_command_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src)
+if(TARGET surface_command_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(surface_command_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src)
+endif()
