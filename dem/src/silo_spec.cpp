@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "silo_fill.h"
+
 namespace silosense::dem {
 
 using io::Range;
@@ -193,13 +195,25 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
   }
 
   // A gate narrower than about 4 grain diameters arches over (Beverloo's law needs D0 >> d).
-  const double d_max = 2.0 * spec.fill.radius_max_m;
+  // A radius expansion with a given count scales the radii to the porosity (draw_radii), so the
+  // grains that meet the gate are that much larger than radius_max.
+  const FillSpec& f = spec.fill;
+  double scale = 1.0;
+  if (f.method == FillSpec::Method::kRadiusExpansion && f.particles > 0 && f.radius_max_m > 0.0) {
+    const double target = (1.0 - f.porosity) * std::numbers::pi * spec.geometry.radius_m *
+                          spec.geometry.radius_m * f.height_m;
+    const double drawn = static_cast<double>(f.particles) * mean_sphere_volume(f.radius_min_m, f.radius_max_m);
+    if (target > 0.0 && drawn > 0.0) scale = std::cbrt(target / drawn);
+  }
+  const double d_max = 2.0 * f.radius_max_m * scale;
   for (const auto& g : spec.geometry.gates)
     if (d_max > 0.0 && gate_min_width_m(g) < 4.0 * d_max)
       spec.warnings.push_back(fmt::format(
-          "gate \"{}\" is {:.3g} m wide, {:.2g} grain diameters: expect arching and a jammed "
-          "discharge (free flow needs about 4 diameters or more)",
-          g.name, gate_min_width_m(g), gate_min_width_m(g) / d_max));
+          "gate \"{}\" is {:.3g} m wide, {:.2g} diameters of the largest grain ({:.3g} m{}): expect "
+          "arching and a jammed discharge (free flow through a round hole needs about 4 diameters; a "
+          "slot may flow a little narrower)",
+          g.name, gate_min_width_m(g), gate_min_width_m(g) / d_max, d_max,
+          scale != 1.0 ? fmt::format(", radius_max x {:.3g} from the radius expansion", scale) : ""));
   return spec;
 }
 

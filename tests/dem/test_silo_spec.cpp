@@ -68,6 +68,19 @@ TEST(SiloSpec, PrintedModel3GateWarnsOfJamming) {
   EXPECT_THAT(s.silo.warnings[0], HasSubstr("expect arching and a jammed discharge"));
 }
 
+// The gate check uses the grains as the radius expansion makes them: thesis model 1 keeps the
+// thesis' 50,000 grains but scales radii 0.008-0.012 m by 1.56 to reach porosity 0.45, so its
+// 0.10 m slot is 2.7 diameters of the largest grain (reference: cbrt(0.55 pi 0.8^2 0.75 /
+// (50000 (4/3) pi E[r^3])) = 1.561 with E[r^3] = (b^4 - a^4) / (4 (b - a))).
+TEST(SiloSpec, GateCheckUsesTheExpandedRadii) {
+  const auto m1 = dem::parse_silo_scenario(preset("thesis_model1"), "m1.toml");
+  ASSERT_EQ(m1.silo.warnings.size(), 1u);
+  EXPECT_THAT(m1.silo.warnings[0], HasSubstr("2.7 diameters of the largest grain (0.0375 m"));
+  EXPECT_THAT(m1.silo.warnings[0], HasSubstr("radius_max x 1.56 from the radius expansion"));
+  for (const char* name : {"small_center", "small_side", "thesis_model3"})
+    EXPECT_TRUE(dem::parse_silo_scenario(preset(name), "p.toml").silo.warnings.empty()) << name;
+}
+
 struct BadCase {
   const char* name;
   const char* from;
