@@ -8,4 +8,4 @@ silosense_module(dem
   PRIVATE_DEPS fmt::fmt)
 # Moving walls and the triaxial test (issue 9).
 target_sources(silosense_dem PRIVATE src/engine_walls_motion.cpp src/triaxial_spec.cpp
-                                     src/triaxial_cell.cpp src/triaxial_run.cpp)
+                                     src/triaxial_cell.cpp src/triaxial_run.cpp src/engine_bonds.cpp)

@@ -55,6 +55,7 @@ std::string summary_json(const dem::TriaxialScenario& s, const dem::TriaxialResu
       "  \"loading_fit_window\": [{:.6g}, {:.6g}],\n  \"young_modulus_loading_pa\": {:.9g},\n"
       "  \"poisson_ratio_loading\": {:.6g},\n"
       "  \"peak_deviatoric_stress_pa\": {:.9g},\n  \"max_confining_error\": {:.6g},\n"
+      "  \"bonds_formed\": {},\n  \"bonds_intact\": {},\n"
       "  \"time_step_s\": {:.6g},\n  \"steps\": {},\n  \"wall_time_s\": {:.3f}\n}}\n",
       s.name, r.particles, r.radius_scale, r.sample_porosity, s.loading.confining_stress_pa,
       r.consolidated ? "true" : "false", r.consolidation_time_s, r.axial_stress_consolidated_pa,
@@ -62,7 +63,7 @@ std::string summary_json(const dem::TriaxialScenario& s, const dem::TriaxialResu
       r.young_modulus_reload_pa, r.poisson_ratio, s.loading.loading_fit_from,
       s.loading.loading_fit_to, r.young_modulus_loading_pa, r.poisson_ratio_loading,
       r.peak_deviatoric_stress_pa,
-      r.max_confining_error, r.time_step_s, r.steps, r.wall_time_s);
+      r.max_confining_error, r.bonds_formed, r.bonds_intact, r.time_step_s, r.steps, r.wall_time_s);
 }
 
 // Two panels as in the thesis' figures 6.19 and 6.20.

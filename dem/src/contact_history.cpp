@@ -52,7 +52,8 @@ HistoryArchive save_history(const EngineState& s) {
   const std::size_t rows = l.pair_begin.size() - 1;
   for (std::size_t i = 0; i < rows; ++i) {
     for (std::uint32_t s_ = l.pair_begin[i]; s_ < l.pair_begin[i + 1]; ++s_) {
-      if (c.overlap[s_] <= 0.0) continue;
+      // Separated pairs are cleared to exactly 0; a bonded pair in tension keeps a negative one.
+      if (c.overlap[s_] == 0.0) continue;
       const std::int64_t a_id = p.id[i];
       const std::int64_t b_id = p.id[l.partner[s_]];
       // Shear and rolling springs are vectors seen from i: odd under swapping i and j.

@@ -16,6 +16,36 @@ class ContactLoop {
  public:
   using Params = typename M::Params;
   static constexpr int kStride = M::kHistorySize;
+  static constexpr bool kHasBonds = requires { M::kHasBonds; };
+
+  // Bonds every touching grain pair whose materials have a bond strength (linear_pfc+bond);
+  // returns how many. Other models have no bonds: 0.
+  std::size_t bond_touching_pairs(EngineState& s) const {
+    std::size_t n = 0;
+    if constexpr (kHasBonds) {
+      const ParticleStore& p = s.particles;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t k = s.lists.pair_begin[i]; k < s.lists.pair_begin[i + 1]; ++k) {
+          if (!(s.slots.overlap[k] > 0.0)) continue;
+          const std::size_t j = s.lists.partner[k];
+          if (!M::bondable(params(static_cast<std::size_t>(p.material[i]),
+                                  static_cast<std::size_t>(p.material[j]))))
+            continue;
+          M::make_bond(&s.slots.history[k * kStride]);
+          ++n;
+        }
+    }
+    return n;
+  }
+
+  std::size_t bonded_pairs(const EngineState& s) const {
+    std::size_t n = 0;
+    if constexpr (kHasBonds) {
+      const std::size_t slots = s.lists.partner.size();
+      for (std::size_t k = 0; k < slots; ++k) n += M::bonded(&s.slots.history[k * kStride]) ? 1 : 0;
+    }
+    return n;
+  }
 
   static void check(const std::vector<Material>& materials, io::Problems& problems) {
     for (const Material& m : materials) Params::check(m, problems);
@@ -109,8 +139,13 @@ class ContactLoop {
       const double rsum = ri + rj;
       const double dist2 = d.squaredNorm();
       if (dist2 >= rsum * rsum) {
-        if (overlap[k] != 0.0) clear_pair(c, k);
-        continue;
+        // A bonded pair carries tension apart; any other separated pair has no force.
+        bool bonded_apart = false;
+        if constexpr (kHasBonds) bonded_apart = M::bonded(&c.history[k * kStride]);
+        if (!bonded_apart) {
+          if (overlap[k] != 0.0) clear_pair(c, k);
+          continue;
+        }
       }
       const double dist = std::sqrt(dist2);
       ContactGeometry g;

@@ -43,6 +43,7 @@ const std::vector<ModelEntry>& model_table() {
       entry<HertzMindlin>("hertz_mindlin"),
       entry<WithRollingEpsd<LinearPfc>>("linear_pfc+rolling_epsd"),
       entry<WithRollingEpsd<HertzMindlin>>("hertz_mindlin+rolling_epsd"),
+      entry<LinearPfcBond>("linear_pfc+bond"),
   };
   return table;
 }

@@ -16,7 +16,9 @@ io::MaterialRecord Material::record() const {
            {"poisson_ratio", poisson_ratio},
            {"restitution", restitution},
            {"rolling_friction", rolling_friction},
-           {"rolling_damping", rolling_damping}}};
+           {"rolling_damping", rolling_damping},
+           {"bond_normal_strength", bond_normal_strength},
+           {"bond_shear_strength", bond_shear_strength}}};
 }
 
 void check_range(io::Problems& problems, const Material& m, const char* key, double value,

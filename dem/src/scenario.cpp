@@ -63,6 +63,8 @@ std::vector<Material> read_materials(io::TableReader& root) {
     m.restitution = t.number("restitution", 1.0, Range{0.0, 1.0, true, false});
     m.rolling_friction = t.number("rolling_friction", 0.0, Range::non_negative());
     m.rolling_damping = t.number("rolling_damping", 0.0, Range::half_open(0.0, 1.0));
+    m.bond_normal_strength = t.number("bond_normal_strength", 0.0, Range::non_negative(), "N");
+    m.bond_shear_strength = t.number("bond_shear_strength", 0.0, Range::non_negative(), "N");
     t.finish();
     out.push_back(m);
   }

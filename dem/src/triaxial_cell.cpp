@@ -259,6 +259,8 @@ TriaxialResult run_triaxial_cell(SystemSpec spec, const TriaxialLoading& l,
   const double sc = l.confining_stress_pa;
   r.consolidation_time_s = first_time + e.time_s();
   cell.set_platens(0.0);
+  // The thesis' bonded runs: contact bonds on the consolidated sample (linear_pfc+bond).
+  r.bonds_formed = e.bond_touching_pairs();
   r.length0_m = cell.length();
   r.radius0_m = cell.radius();
   double solid = 0.0;
@@ -345,6 +347,10 @@ TriaxialResult run_triaxial_cell(SystemSpec spec, const TriaxialLoading& l,
                             100.0 * l.loading_fit_from, 100.0 * l.loading_fit_to,
                             1e-9 * r.young_modulus_loading_pa, r.poisson_ratio_loading);
   }
+  r.bonds_intact = e.bonded_pair_count();
+  if (r.bonds_formed > 0)
+    fit_note += fmt::format("; {} contact bonds made after consolidation, {} intact at the end",
+                            r.bonds_formed, r.bonds_intact);
   r.steps = e.step_index();
   r.wall_time_s = wall_time();
   r.message = fmt::format(

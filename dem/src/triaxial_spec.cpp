@@ -40,8 +40,8 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
   s.system.materials = read_materials(root);
   if (s.system.run.contact_model.rfind("linear_pfc", 0) != 0)
     root.problem("run", fmt::format("run.contact_model = \"{}\": the triaxial servo needs a "
-                                    "constant contact stiffness; use linear_pfc or "
-                                    "linear_pfc+rolling_epsd",
+                                    "constant contact stiffness; use linear_pfc, "
+                                    "linear_pfc+rolling_epsd or linear_pfc+bond",
                                     s.system.run.contact_model));
   auto t = root.table("triaxial");
   if (!t) {

@@ -4,6 +4,7 @@ silosense_test(dem_checkpoint_tests SOURCES engine_checkpoint_test.cpp LIBS silo
 silosense_test(dem_linear_tests SOURCES linear_contact_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_hertz_tests SOURCES hertz_chung_ooi_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_rolling_tests SOURCES rolling_test.cpp LIBS silosense::dem LABEL verification)
+silosense_test(dem_bond_tests SOURCES bond_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_many_body_tests SOURCES many_body_test.cpp LIBS silosense::dem LABEL verification)
 include(${CMAKE_CURRENT_SOURCE_DIR}/silo.cmake)
 silosense_test(dem_scenario_tests SOURCES scenario_drop_test.cpp LIBS silosense::dem silosense::io LABEL verification)

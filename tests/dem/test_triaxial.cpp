@@ -1,5 +1,6 @@
 // Triaxial test verification: the measured modulus of a regular packing against the lattice's
 // analytic value, and the servo holding the confining stress while the sample is loaded.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -122,6 +123,43 @@ TEST(Triaxial, ServoHoldsConfiningStressDuringLoading) {
   EXPECT_LE(res.max_confining_error, 0.005);
   // The sample was loaded: deviatoric stress builds up (> 10 % of the confinement).
   EXPECT_GT(res.peak_deviatoric_stress_pa, 0.1e6);
+}
+
+// Contact bonds on the consolidated sample (linear_pfc+bond; the thesis' bonded runs, figures
+// 6.22-6.25): bonded grains cannot slide, so the sample carries a higher deviatoric stress at the
+// same strain than the unbonded one, and the weaker bonds break as it is loaded. Reference: the
+// thesis' ordering (stronger bonds fail at a larger stress), no figure to match.
+TEST(Triaxial, BondsStiffenTheSampleAndBreakUnderLoad) {
+  auto run = [](const std::string& model, double strength) {
+    std::string text = kSmallSample;
+    // Every bonded contact sticks, and a grain held by sticking shear springs rotates faster
+    // than sqrt(k / m): the thesis preset's 0.2 of the stable step (docs/validation.md).
+    text.replace(text.find("time_step_safety = 0.5"), 22,
+                 "time_step_safety = 0.2\ncontact_model = \"" + model + "\"");
+    const std::string pe = "friction = 0.5\n[material.platen]";
+    text.replace(text.find(pe), pe.size(),
+                 fmt::format("friction = 0.5\nbond_normal_strength = {0}\nbond_shear_strength = {0}\n"
+                             "[material.platen]", strength));
+    text.replace(text.find("strain_path = [0.003, 0.0015, 0.004]"), 37, "strain_path = [0.004]");
+    TriaxialOptions serial;
+    serial.threads = 1;
+    return run_triaxial(parse_triaxial_scenario(text, "bonded.toml"), serial);
+  };
+  const auto plain = run("linear_pfc", 0.0);
+  const auto weak = run("linear_pfc+bond", 2.0e3);
+  const auto strong = run("linear_pfc+bond", 1.0e6);
+  std::printf("peak sigma_d: unbonded %.4g kPa, bonds 2 kN %.4g kPa (%zu of %zu intact), "
+              "bonds 1 MN %.4g kPa (%zu of %zu intact)\n",
+              1e-3 * plain.peak_deviatoric_stress_pa, 1e-3 * weak.peak_deviatoric_stress_pa,
+              weak.bonds_intact, weak.bonds_formed, 1e-3 * strong.peak_deviatoric_stress_pa,
+              strong.bonds_intact, strong.bonds_formed);
+  EXPECT_EQ(plain.bonds_formed, 0u);
+  EXPECT_GT(strong.bonds_formed, plain.particles);  // a consolidated sample has > 2 contacts per grain
+  EXPECT_EQ(strong.bonds_intact, strong.bonds_formed);
+  EXPECT_GT(weak.bonds_formed, 0u);
+  EXPECT_LT(weak.bonds_intact, weak.bonds_formed);
+  EXPECT_GT(strong.peak_deviatoric_stress_pa, 1.2 * plain.peak_deviatoric_stress_pa);
+  EXPECT_GE(strong.peak_deviatoric_stress_pa, weak.peak_deviatoric_stress_pa);
 }
 
 // The servo, the wall forces and the fill are serial or gathered in a fixed order, so the whole

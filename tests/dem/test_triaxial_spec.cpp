@@ -1,6 +1,8 @@
 // [triaxial] scenario reading: defaults are the thesis' test, and bad input names key and fix.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "silosense/dem/triaxial.h"
@@ -51,6 +53,35 @@ TEST(TriaxialSpec, BadInputNamesEveryProblem) {
     EXPECT_NE(all.find("did you mean 'confining_stress'"), std::string::npos) << all;
     EXPECT_NE(all.find("use linear_pfc"), std::string::npos) << all;
     EXPECT_GE(e.problems().size(), 5u);
+  }
+}
+
+// The loading-fit window and the bond presets: values reach the scenario, a bad window and a
+// negative bond strength name the key.
+TEST(TriaxialSpec, LoadingWindowAndBonds) {
+  const std::string base = std::string(kMaterials) + "[triaxial]\nmaterial = \"pe\"\nwall_material = \"platen\"\n";
+  auto s = parse_triaxial_scenario(base + "loading_fit_window = [0.001, 0.002]\n", "t.toml");
+  EXPECT_EQ(s.loading.loading_fit_from, 0.001);
+  EXPECT_EQ(s.loading.loading_fit_to, 0.002);
+  EXPECT_THROW(parse_triaxial_scenario(base + "loading_fit_window = [0.002, 0.001]\n", "t.toml"),
+               io::InputError);
+  std::ifstream is(std::string(SILOSENSE_SOURCE_DIR) + "/data/scenarios/thesis_triaxial_bonded.toml");
+  const std::string preset((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
+  s = parse_triaxial_scenario(preset, "thesis_triaxial_bonded.toml");
+  EXPECT_EQ(s.system.run.contact_model, "linear_pfc+bond");
+  const Material* pe = nullptr;
+  for (const auto& m : s.system.materials)
+    if (m.name == s.sample.material) pe = &m;
+  ASSERT_NE(pe, nullptr);
+  EXPECT_EQ(pe->bond_normal_strength, 5.0e4);
+  EXPECT_EQ(pe->bond_shear_strength, 5.0e4);
+  std::string bad = preset;
+  bad.replace(bad.find("bond_shear_strength = 5.0e4"), 27, "bond_shear_strength = -1.0");
+  try {
+    parse_triaxial_scenario(bad, "bad.toml");
+    FAIL() << "expected io::InputError";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bond_shear_strength"), std::string::npos) << e.what();
   }
 }
 

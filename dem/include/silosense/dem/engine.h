@@ -92,6 +92,10 @@ class Engine {
   // Max unbalanced force / max contact force; +inf while nothing touches.
   double mechanical_ratio() const;
   std::size_t contact_count() const;
+  // Contact bonds (linear_pfc+bond): bonds every touching grain pair whose materials have a bond
+  // strength and returns how many; the count of pairs still bonded. 0 for other models.
+  std::size_t bond_touching_pairs();
+  std::size_t bonded_pair_count() const;
   double max_overlap_ratio() const;
   std::size_t neighbor_rebuilds() const;
 

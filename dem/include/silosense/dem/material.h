@@ -24,6 +24,8 @@ struct Material {
   double restitution = 1.0;     // hertz_mindlin, normal coefficient of restitution
   double rolling_friction = 0.0;  // rolling_epsd coefficient mu_r (dimensionless)
   double rolling_damping = 0.0;   // rolling_epsd damping, fraction of critical
+  double bond_normal_strength = 0.0;  // N, linear_pfc+bond tensile strength (0: none)
+  double bond_shear_strength = 0.0;   // N, linear_pfc+bond shear strength (0: none)
 
   io::MaterialRecord record() const;
 };

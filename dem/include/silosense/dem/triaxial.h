@@ -92,6 +92,8 @@ struct TriaxialResult {
   double poisson_ratio_loading = 0.0;
   double peak_deviatoric_stress_pa = 0.0;
   double max_confining_error = 0.0;  // max |sigma_r - sigma_c| / sigma_c over the loading
+  std::size_t bonds_formed = 0;      // linear_pfc+bond: pairs bonded after consolidation
+  std::size_t bonds_intact = 0;      // of them, still bonded at the end
   double time_step_s = 0.0;
   std::int64_t steps = 0;
   double wall_time_s = 0.0;
