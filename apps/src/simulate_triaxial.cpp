@@ -74,17 +74,25 @@ report::Figure stress_strain_figure(const std::string& id, const std::string& cs
   f.width_px = 1000;
   f.height_px = 800;
   const std::string data = report::gp_quote(csv_name);
+  // Without an unloading segment the figures come from the first-loading window.
+  const bool unloaded = r.young_modulus_pa != 0.0;
+  const std::string e_title =
+      unloaded ? fmt::format("E = {:.4g} GPa (unloading)", 1e-9 * r.young_modulus_pa)
+               : fmt::format("E = {:.4g} GPa (first loading)", 1e-9 * r.young_modulus_loading_pa);
+  const std::string nu_title =
+      unloaded ? fmt::format("nu = {:.3f} from the unloading slope", r.poisson_ratio)
+               : fmt::format("nu = {:.3f} from the first loading", r.poisson_ratio_loading);
   f.script = fmt::format(
       "set datafile separator ','\n"
       "set multiplot layout 2,1\n"
       "set xlabel 'axial strain [%]'\nset ylabel 'deviatoric stress [kPa]'\n"
-      "set title 'Triaxial test: E = {:.4g} GPa (unloading), peak {:.4g} kPa'\n"
+      "set title 'Triaxial test: {}, peak {:.4g} kPa'\n"
       "plot {} using ($3*100):($8/1000) every ::1 with lines title 'sigma_a - sigma_r'\n"
       "set ylabel 'volumetric strain [%] (compression > 0)'\n"
-      "set title 'nu = {:.3f} from the unloading slope'\n"
+      "set title '{}'\n"
       "plot {} using ($3*100):($5*100) every ::1 with lines lt 2 title 'eps_v'\n"
       "unset multiplot\n",
-      1e-9 * r.young_modulus_pa, 1e-3 * r.peak_deviatoric_stress_pa, data, r.poisson_ratio, data);
+      e_title, 1e-3 * r.peak_deviatoric_stress_pa, data, nu_title, data);
   return f;
 }
 

@@ -1,9 +1,8 @@
-# The report of issue 7, compiled from apps/src/report without the rest of the CLI.
-file(GLOB report_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/src/report/*.cpp)
-set(report_libs silosense::io silosense::surface silosense::optimize CLI11::CLI11 fmt::fmt)
+# The report of issue 7 (library silosense_report, apps/CMakeLists.txt) without the rest of the CLI.
+set(report_libs silosense_report)
 
 silosense_test(report_unit_tests
-  SOURCES test_report_units.cpp ${report_sources}
+  SOURCES test_report_units.cpp
   LIBS ${report_libs}
   LABEL unit)
 if(TARGET report_unit_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
@@ -12,7 +11,7 @@ endif()
 
 # One program, so the synthetic runs, the search and the report are built once for all its tests.
 silosense_test(report_regression_tests
-  SOURCES test_report.cpp test_report_cli.cpp ${report_sources} ${PROJECT_SOURCE_DIR}/apps/src/cmd_report.cpp
+  SOURCES test_report.cpp test_report_cli.cpp ${PROJECT_SOURCE_DIR}/apps/src/cmd_report.cpp
           ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp
   LIBS ${report_libs}
   LABEL regression)
