@@ -9,24 +9,18 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "silosense/dem/silo_run.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/surface/heap_angle.h"
+#include "preset_text.h"
 
 namespace dem = silosense::dem;
 namespace io = silosense::io;
 
 namespace {
 
-std::string preset(const std::string& name) {
-  std::ifstream is(std::string(SILOSENSE_SOURCE_DIR) + "/data/scenarios/" + name + ".toml");
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+std::string preset(const std::string& name) { return silosense::dem::testing::preset_text(name); }
 
 }  // namespace
 

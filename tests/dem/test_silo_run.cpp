@@ -6,27 +6,19 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "silosense/dem/silo_run.h"
 #include "silosense/io/snapshot_file.h"
+#include "preset_text.h"
 
 namespace dem = silosense::dem;
 namespace io = silosense::io;
 
 namespace {
-std::string preset(const std::string& name) {
-  std::ifstream is(std::string(SILOSENSE_SOURCE_DIR) + "/data/scenarios/" + name + ".toml");
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+std::string preset(const std::string& name) { return silosense::dem::testing::preset_text(name); }
 
 void replace(std::string& text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  ASSERT_NE(pos, std::string::npos) << from;
-  text.replace(pos, from.size(), to);
+  silosense::dem::testing::replace_once(text, from, to);
 }
 
 // The centre preset shrunk to a few hundred grains in a 0.3 m silo: seconds, not minutes.

@@ -3,23 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "silosense/dem/silo_run.h"
 #include "silosense/dem/silo_spec.h"
+#include "preset_text.h"
 
 namespace dem = silosense::dem;
 namespace io = silosense::io;
 using ::testing::HasSubstr;
 
 namespace {
-std::string preset(const std::string& name) {
-  std::ifstream is(std::string(SILOSENSE_SOURCE_DIR) + "/data/scenarios/" + name + ".toml");
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+std::string preset(const std::string& name) { return silosense::dem::testing::preset_text(name); }
 
 // Replaces the first occurrence of `from` in the small centre preset with `to`.
 std::string edited(const std::string& from, const std::string& to) {

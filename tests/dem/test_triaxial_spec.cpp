@@ -1,10 +1,9 @@
 // [triaxial] scenario reading: defaults are the thesis' test, and bad input names key and fix.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <iterator>
 #include <string>
 
+#include "preset_text.h"
 #include "silosense/dem/triaxial.h"
 #include "silosense/io/errors.h"
 
@@ -65,8 +64,7 @@ TEST(TriaxialSpec, LoadingWindowAndBonds) {
   EXPECT_EQ(s.loading.loading_fit_to, 0.002);
   EXPECT_THROW(parse_triaxial_scenario(base + "loading_fit_window = [0.002, 0.001]\n", "t.toml"),
                io::InputError);
-  std::ifstream is(std::string(SILOSENSE_SOURCE_DIR) + "/data/scenarios/thesis_triaxial_bonded.toml");
-  const std::string preset((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
+  const std::string preset = testing::preset_text("thesis_triaxial_bonded");
   s = parse_triaxial_scenario(preset, "thesis_triaxial_bonded.toml");
   EXPECT_EQ(s.system.run.contact_model, "linear_pfc+bond");
   const Material* pe = nullptr;
