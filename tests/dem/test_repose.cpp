@@ -1,4 +1,4 @@
-// Angle of repose of corn (label long: 2-3 CPU-minutes, over the 60 s of a regression test).
+// Angle of repose of corn (label verification: about 25 s on one core).
 // The heap preset (data/scenarios/repose_corn.toml, corn of the thesis'
 // Table 5.3 with EPSD rolling resistance, poured from a central spout onto a flat floor, no
 // gate) must stand at corn's 20-28 degrees (issue 4), measured from its free surface the way
@@ -25,7 +25,7 @@ std::string preset(const std::string& name) { return silosense::dem::testing::pr
 }  // namespace
 
 TEST(Repose, CornHeapStandsAtCornsAngleOfRepose) {
-  // The full preset (1,200 grains, 2-3 CPU-minutes): a heap of half as many grains peaks
+  // The full preset (1,200 grains, about 25 s): a heap of half as many grains peaks
   // below 3 diameters, its top flattened by the spout, and measured 17 degrees.
   const auto s = dem::parse_silo_scenario(preset("repose_corn"), "repose_corn.toml");
   ASSERT_TRUE(s.silo.geometry.gates.empty());
