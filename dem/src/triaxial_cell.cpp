@@ -109,42 +109,31 @@ const Material* material_named(const SystemSpec& spec, const std::string& name) 
   return nullptr;
 }
 
-// Slopes over one segment of the path, its first 10 % of samples skipped (reversal transient).
 struct SegmentFit {
   double modulus = 0.0;
   double dilatancy = 0.0;  // d eps_v / d eps_a
   bool ok = false;
 };
 
-SegmentFit fit_segment(const std::vector<TriaxialSample>& samples, int segment, double strain_cap) {
+// Slopes over the samples of one segment with axial strain in [from, to]; with skip_transient
+// its first 10 % are dropped (the reversal transient of an unloading or reload segment).
+SegmentFit fit_samples(const std::vector<TriaxialSample>& samples, int segment, double from,
+                       double to, bool skip_transient) {
   std::vector<double> ea, sd, ev;
   for (const auto& s : samples)
-    if (s.segment == segment && s.axial_strain <= strain_cap) {
+    if (s.segment == segment && s.axial_strain >= from && s.axial_strain <= to) {
       ea.push_back(s.axial_strain);
       sd.push_back(s.deviatoric_stress_pa());
       ev.push_back(s.volumetric_strain);
     }
-  const std::size_t skip = ea.size() / 10;
-  if (ea.size() - skip < 5) return {};
-  ea.erase(ea.begin(), ea.begin() + static_cast<std::ptrdiff_t>(skip));
-  sd.erase(sd.begin(), sd.begin() + static_cast<std::ptrdiff_t>(skip));
-  ev.erase(ev.begin(), ev.begin() + static_cast<std::ptrdiff_t>(skip));
+  const std::size_t drop = skip_transient ? ea.size() / 10 : 0;
+  if (ea.size() - drop < 5) return {};
+  const auto first = static_cast<std::ptrdiff_t>(drop);
+  ea.erase(ea.begin(), ea.begin() + first);
+  sd.erase(sd.begin(), sd.begin() + first);
+  ev.erase(ev.begin(), ev.begin() + first);
   return {fitted_slope(ea, sd), fitted_slope(ea, ev), true};
 }
-
-// Slopes over an axial-strain window of segment 0 (the first loading), nothing skipped.
-SegmentFit fit_window(const std::vector<TriaxialSample>& samples, double from, double to) {
-  std::vector<double> ea, sd, ev;
-  for (const auto& s : samples)
-    if (s.segment == 0 && s.axial_strain >= from && s.axial_strain <= to) {
-      ea.push_back(s.axial_strain);
-      sd.push_back(s.deviatoric_stress_pa());
-      ev.push_back(s.volumetric_strain);
-    }
-  if (ea.size() < 5) return {};
-  return {fitted_slope(ea, sd), fitted_slope(ea, ev), true};
-}
-
 
 // Both servos until the 100-step mean stresses are within tolerance (PFC's iterate).
 template <class Report>
@@ -326,7 +315,7 @@ TriaxialResult run_triaxial_cell(SystemSpec spec, const TriaxialLoading& l,
   std::string fit_note = "no unloading segment in strain_path: E and nu not measured";
   for (std::size_t seg = 1; seg < l.strain_path.size(); ++seg) {
     if (!(l.strain_path[seg] < l.strain_path[seg - 1])) continue;
-    const auto unload = fit_segment(r.samples, static_cast<int>(seg), 1e300);
+    const auto unload = fit_samples(r.samples, static_cast<int>(seg), -1e300, 1e300, true);
     if (unload.ok) {
       r.young_modulus_pa = unload.modulus;
       r.poisson_ratio = 0.5 * (1.0 - unload.dilatancy);
@@ -334,12 +323,13 @@ TriaxialResult run_triaxial_cell(SystemSpec spec, const TriaxialLoading& l,
                              1e-9 * r.young_modulus_pa, r.poisson_ratio, seg);
     }
     if (seg + 1 < l.strain_path.size() && l.strain_path[seg + 1] > l.strain_path[seg]) {
-      const auto reload = fit_segment(r.samples, static_cast<int>(seg + 1), l.strain_path[seg - 1]);
+      const auto reload = fit_samples(r.samples, static_cast<int>(seg + 1), -1e300,
+                                      l.strain_path[seg - 1], true);
       if (reload.ok) r.young_modulus_reload_pa = reload.modulus;
     }
     break;
   }
-  const auto loading = fit_window(r.samples, l.loading_fit_from, l.loading_fit_to);
+  const auto loading = fit_samples(r.samples, 0, l.loading_fit_from, l.loading_fit_to, false);
   if (loading.ok) {
     r.young_modulus_loading_pa = loading.modulus;
     r.poisson_ratio_loading = 0.5 * (1.0 - loading.dilatancy);
