@@ -3,9 +3,11 @@
 // writes its own slot; pass 2 gathers, per particle and in list order, its pair slots, its wall
 // contacts and gravity. Each pass writes disjoint memory, so any thread count gives the same bits.
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "engine_state.h"
+#include "linear_pairs_sse.h"
 #include "parallel_for.h"
 #include "silosense/dem/contact_model.h"
 
@@ -56,6 +58,10 @@ class ContactLoop {
     params_.reserve(count_ * count_);
     for (const Material& a : materials) {
       for (const Material& b : materials) params_.push_back(Params::combine(a, b, options));
+    }
+    if constexpr (kTwoWide) {
+      two_wide_ = options.two_wide_pairs;
+      for (const Params& q : params_) two_wide_ &= q.ks > 0.0;  // the kernel has no ks = 0 exit
     }
   }
 
@@ -120,6 +126,9 @@ class ContactLoop {
   // in registers across the slot stores, which might alias them), the model is inlined
   // (flatten), and the arithmetic is the same expression for expression, so the bits are too.
   [[gnu::flatten]] void pair_row(EngineState& s, std::size_t i) const {
+    if constexpr (kTwoWide) {
+      if (two_wide_) return pair_row_two_wide(s, i);
+    }
     ParticleStore& p = s.particles;
     const NeighborLists& l = s.lists;
     ContactSlots& c = s.slots;
@@ -172,6 +181,42 @@ class ContactLoop {
       overlap[k] = g.overlap;
     }
   }
+
+#if SILOSENSE_PAIR_SSE
+  static constexpr bool kTwoWide = std::is_same_v<M, LinearPfc>;
+  // pair_row for the linear model, touching contacts two at a time (linear_pairs_sse.h); the
+  // separated ones are cleared here as in pair_row.
+  [[gnu::flatten]] void pair_row_two_wide(EngineState& s, std::size_t i) const {
+    const ParticleStore& p = s.particles;
+    const NeighborLists& l = s.lists;
+    const Vec3 xi = p.position[i];
+    const double ri = p.radius[i];
+    const Params* row_params = &params_[static_cast<std::size_t>(p.material[i]) * count_];
+    auto params_of = [&](std::size_t j) -> const Params& {
+      return row_params[static_cast<std::size_t>(p.material[j])];
+    };
+    constexpr std::uint32_t kNone = ~std::uint32_t{0};
+    std::uint32_t waiting = kNone;
+    for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
+      const std::size_t j = l.partner[k];
+      const double rsum = ri + p.radius[j];
+      if ((xi - p.position[j]).squaredNorm() >= rsum * rsum) {
+        if (s.slots.overlap[k] != 0.0) clear_pair(s.slots, k);
+        continue;
+      }
+      if (waiting == kNone) {
+        waiting = k;
+        continue;
+      }
+      sse::linear_two(s, i, waiting, k, params_of);
+      waiting = kNone;
+    }
+    if (waiting != kNone) sse::linear_two(s, i, waiting, waiting, params_of);
+  }
+#else
+  static constexpr bool kTwoWide = false;
+  void pair_row_two_wide(EngineState&, std::size_t) const {}
+#endif
 
   // Pass 2 for particle i: gravity, its row slots, the slots where it is the partner, its walls,
   // always in this order.
@@ -244,6 +289,7 @@ class ContactLoop {
 
   std::size_t count_;
   std::vector<Params> params_;
+  bool two_wide_ = false;
 };
 
 }  // namespace silosense::dem

@@ -121,5 +121,41 @@ TEST(Determinism, SettlingIsIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(differing, 0u);
 }
 
+// Reference: the scalar pass 1 (LinearPfc::evaluate one contact at a time). The two-wide SSE
+// kernel does the same IEEE operations in the same order per lane, so a settling bed of two
+// grain materials (per-lane parameters; sticking and sliding contacts; separations that clear
+// slots) must come out bit for bit the same, with and without normal tension.
+TEST(Determinism, TwoWidePairKernelMatchesOneAtATime) {
+  Material soft = linear_material("soft", 1e5, 0.3, 0.5);
+  Material hard = linear_material("hard", 3e5, 0.6, 0.2);
+  hard.density = 1800.0;
+  SystemSpec spec = box_of_spheres(12, 0.01, 0.021, 0.3, soft, 5);  // 1,728 spheres
+  spec.materials.push_back(hard);
+  for (std::size_t i = 0; i < spec.particles.size(); i += 3) spec.particles[i].material = "hard";
+  spec.run.gravity = Vec3(0, 0, -9.81);
+  for (bool tension : {false, true}) {
+    auto run = [&](bool two_wide) {
+      SystemSpec s = spec;
+      s.run.model_options.normal_tension = tension;
+      s.run.model_options.two_wide_pairs = two_wide;
+      Engine e(s);
+      for (int k = 0; k < 4000; ++k) e.step();
+      EXPECT_GT(e.neighbor_rebuilds(), 2u);
+      EXPECT_GT(e.contact_count(), 1000u);
+      return e.frame();
+    };
+    const io::Frame one = run(false);
+    const io::Frame two = run(true);
+    ASSERT_EQ(one.size(), two.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < one.size(); ++i) {
+      differing += one.id[i] != two.id[i] || one.position[i] != two.position[i] ||
+                   one.velocity[i] != two.velocity[i] ||
+                   one.angular_velocity[i] != two.angular_velocity[i];
+    }
+    EXPECT_EQ(differing, 0u) << "normal_tension " << tension;
+  }
+}
+
 }  // namespace
 }  // namespace silosense::dem
