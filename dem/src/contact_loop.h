@@ -195,23 +195,29 @@ class ContactLoop {
     auto params_of = [&](std::size_t j) -> const Params& {
       return row_params[static_cast<std::size_t>(p.material[j])];
     };
-    constexpr std::uint32_t kNone = ~std::uint32_t{0};
-    std::uint32_t waiting = kNone;
+    // Touching slots are collected without a branch (whether a listed pair touches is a coin
+    // toss the predictor loses), then done in pairs; clearing a pair that has just separated
+    // is rare, so that branch predicts well.
+    constexpr std::uint32_t kChunk = 64;
+    std::uint32_t touching[kChunk];
+    std::uint32_t m = 0;
+    auto flush = [&] {
+      std::uint32_t q = 0;
+      for (; q + 1 < m; q += 2) sse::linear_two(s, i, touching[q], touching[q + 1], params_of);
+      if (q < m) sse::linear_two(s, i, touching[q], touching[q], params_of);
+      m = 0;
+    };
     for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
       const std::size_t j = l.partner[k];
       const double rsum = ri + p.radius[j];
-      if ((xi - p.position[j]).squaredNorm() >= rsum * rsum) {
-        if (s.slots.overlap[k] != 0.0) clear_pair(s.slots, k);
-        continue;
-      }
-      if (waiting == kNone) {
-        waiting = k;
-        continue;
-      }
-      sse::linear_two(s, i, waiting, k, params_of);
-      waiting = kNone;
+      const bool touch = !((xi - p.position[j]).squaredNorm() >= rsum * rsum);  // NaN: touch
+      touching[m] = k;
+      m += touch ? 1 : 0;
+      const bool separated = !touch & (s.slots.overlap[k] != 0.0);
+      if (separated) clear_pair(s.slots, k);
+      if (m == kChunk) flush();
     }
-    if (waiting != kNone) sse::linear_two(s, i, waiting, waiting, params_of);
+    flush();
   }
 #else
   static constexpr bool kTwoWide = false;
