@@ -2,6 +2,7 @@
 #include <numeric>
 
 #include "engine_state.h"
+#include "parallel_for.h"
 
 namespace silosense::dem {
 
@@ -85,8 +86,9 @@ void restore_history(const HistoryArchive& a, EngineState& s) {
     const auto it = std::lower_bound(keys.begin(), keys.end(), key);
     return it != keys.end() && *it == key ? static_cast<std::ptrdiff_t>(it - keys.begin()) : -1;
   };
+  // Each slot is looked up and written by one thread: the same bits for any thread count.
   if (!a.pair_keys.empty()) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    parallel_for(s.threads, p.size(), [&](std::size_t i) {
       for (std::uint32_t s_ = l.pair_begin[i]; s_ < l.pair_begin[i + 1]; ++s_) {
         const std::int64_t a_id = p.id[i];
         const std::int64_t b_id = p.id[l.partner[s_]];
@@ -97,10 +99,10 @@ void restore_history(const HistoryArchive& a, EngineState& s) {
         for (std::size_t q = 0; q < k; ++q) c.history[s_ * k + q] = sign * v[q];
         c.overlap[s_] = v[k];
       }
-    }
+    });
   }
   if (!a.wall_keys.empty()) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    parallel_for(s.threads, p.size(), [&](std::size_t i) {
       for (std::uint32_t w = l.wall_begin[i]; w < l.wall_begin[i + 1]; ++w) {
         const auto at = find(a.wall_keys, {p.id[i], static_cast<std::int64_t>(l.wall_index[w])});
         if (at < 0) continue;
@@ -108,7 +110,7 @@ void restore_history(const HistoryArchive& a, EngineState& s) {
         for (std::size_t q = 0; q < k; ++q) c.wall_history[w * k + q] = v[q];
         c.wall_overlap[w] = v[k];
       }
-    }
+    });
   }
 }
 

@@ -80,11 +80,19 @@ class ContactLoop {
   template <class After>
   void compute(EngineState& s, After&& after) const {
     const std::size_t n = s.particles.size();
-    parallel_for(s.threads, n, [&](std::size_t i) { pair_row(s, i); });
-    parallel_for(s.threads, n, [&](std::size_t i) {
-      gather(s, i);
-      after(i);
-    });
+    const NeighborLists& l = s.lists;
+    // Threads split the particles by work (list entries, plus one per particle), not by count:
+    // grains in the bed have many contacts, those falling below the gate none.
+    auto row_work = [&](std::size_t i) { return std::size_t{l.pair_begin[i]} + i; };
+    auto gather_work = [&](std::size_t i) {
+      return std::size_t{l.pair_begin[i]} + l.rev_begin[i] + l.wall_begin[i] + i;
+    };
+    parallel_two_loops_weighted(
+        s.threads, n, row_work, [&](std::size_t i) { pair_row(s, i); }, gather_work,
+        [&](std::size_t i) {
+          gather(s, i);
+          after(i);
+        });
   }
 
   // Elastic energy of every touching contact, summed in slot order.
