@@ -80,10 +80,20 @@ class ContactLoop {
   template <class After>
   void compute(EngineState& s, After&& after) const {
     const std::size_t n = s.particles.size();
-    const NeighborLists& l = s.lists;
-    // Threads split the particles by work (list entries, plus one per particle), not by count:
-    // grains in the bed have many contacts, those falling below the gate none.
-    auto row_work = [&](std::size_t i) { return std::size_t{l.pair_begin[i]} + i; };
+    NeighborLists& l = s.lists;
+    // Threads split the particles by work, not by count: grains in the bed have many contacts,
+    // those falling below the gate none. Measured on the quick bed: a touching pair costs
+    // about three listed ones in pass 1; a particle about one.
+    if (l.row_work.size() != n + 1) {
+      l.row_work.assign(n + 1, 0);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::size_t w = 1;
+        for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k)
+          w += s.slots.overlap[k] != 0.0 ? 4 : 1;
+        l.row_work[i + 1] = l.row_work[i] + w;
+      }
+    }
+    auto row_work = [&](std::size_t i) { return l.row_work[i]; };
     auto gather_work = [&](std::size_t i) {
       return std::size_t{l.pair_begin[i]} + l.rev_begin[i] + l.wall_begin[i] + i;
     };

@@ -150,6 +150,7 @@ void build_neighbor_lists(const ParticleStore& p, const std::vector<PreparedWall
     wall_visit(i, [&](std::uint32_t w) { lists.wall_index[at++] = w; });
   });
   lists.position_at_build = p.position;
+  lists.row_work.clear();
 }
 
 }  // namespace silosense::dem

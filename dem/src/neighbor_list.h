@@ -19,6 +19,10 @@ struct NeighborLists {
   std::vector<std::uint32_t> wall_begin;  // size n + 1
   std::vector<std::uint32_t> wall_index;  // one per particle-wall slot
   std::vector<Vec3> position_at_build;
+  // Work of rows [0, i) of the force pass, counted from the pairs touching when the lists were
+  // first used (a touching pair costs several times a listed one); it splits rows between
+  // threads. Empty until then: the build clears it.
+  std::vector<std::size_t> row_work;
 
   std::size_t pair_slots() const { return partner.size(); }
   std::size_t wall_slots() const { return wall_index.size(); }
