@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include <omp.h>
+
 #include "parallel_for.h"
 
 namespace silosense::dem {
@@ -71,6 +73,37 @@ void prefix(std::vector<std::uint32_t>& begin) {
   for (std::size_t k = 1; k < begin.size(); ++k) begin[k] += begin[k - 1];
 }
 
+// CSR rows 0..n-1 of what `visit(i, emit)` emits, in visit order, visiting each row once: each
+// thread appends its contiguous block of rows to its own buffer, and the buffers are copied
+// into place after the prefix sum. Same rows in the same order for any thread count.
+template <class Visit>
+void build_csr(int threads, std::size_t n, Visit&& visit, std::vector<std::uint32_t>& begin,
+               std::vector<std::uint32_t>& out) {
+  begin.assign(n + 1, 0);
+  const int team = threads > 1 && n >= kMinParallel ? threads : 1;
+  std::vector<std::vector<std::uint32_t>> parts(static_cast<std::size_t>(team));
+  std::vector<std::size_t> part_first(static_cast<std::size_t>(team), n);
+#pragma omp parallel num_threads(team) if (team > 1)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    std::vector<std::uint32_t>& buf = parts[t];
+    buf.reserve(hi - lo);
+    part_first[t] = lo;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t before = buf.size();
+      visit(i, [&](std::uint32_t j) { buf.push_back(j); });
+      begin[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+    }
+  }
+  prefix(begin);
+  out.resize(begin[n]);
+  parallel_for(team, parts.size(), [&](std::size_t t) {
+    if (!parts[t].empty()) std::copy(parts[t].begin(), parts[t].end(), out.begin() + begin[part_first[t]]);
+  });
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> cell_order(const ParticleStore& p, double cell_size) {
@@ -83,7 +116,7 @@ void build_neighbor_lists(const ParticleStore& p, const std::vector<PreparedWall
   const std::size_t n = p.size();
   const CellGrid g = make_grid(p, 2.0 * max_radius(p) + skin);
 
-  // Two passes over the same loop (count, then fill) keep the list order fixed.
+  // Each row visits its 27 cells in a fixed order (build_csr keeps that order).
   auto visit = [&](std::size_t i, auto&& emit) {
     const std::uint32_t c = g.cell_of[i];
     const long cx = c % g.dims[0];
@@ -103,18 +136,7 @@ void build_neighbor_lists(const ParticleStore& p, const std::vector<PreparedWall
       }
     }
   };
-  lists.pair_begin.assign(n + 1, 0);
-  parallel_for(threads, n, [&](std::size_t i) {
-    std::uint32_t count = 0;
-    visit(i, [&](std::uint32_t) { ++count; });
-    lists.pair_begin[i + 1] = count;
-  });
-  prefix(lists.pair_begin);
-  lists.partner.resize(lists.pair_begin[n]);
-  parallel_for(threads, n, [&](std::size_t i) {
-    std::uint32_t at = lists.pair_begin[i];
-    visit(i, [&](std::uint32_t j) { lists.partner[at++] = j; });
-  });
+  build_csr(threads, n, visit, lists.pair_begin, lists.partner);
 
   // Reverse CSR, filled in slot order.
   lists.rev_begin.assign(n + 1, 0);
@@ -137,18 +159,7 @@ void build_neighbor_lists(const ParticleStore& p, const std::vector<PreparedWall
       if (q.near && q.distance < reach) emit(static_cast<std::uint32_t>(w));
     }
   };
-  lists.wall_begin.assign(n + 1, 0);
-  parallel_for(threads, n, [&](std::size_t i) {
-    std::uint32_t count = 0;
-    wall_visit(i, [&](std::uint32_t) { ++count; });
-    lists.wall_begin[i + 1] = count;
-  });
-  prefix(lists.wall_begin);
-  lists.wall_index.resize(lists.wall_begin[n]);
-  parallel_for(threads, n, [&](std::size_t i) {
-    std::uint32_t at = lists.wall_begin[i];
-    wall_visit(i, [&](std::uint32_t w) { lists.wall_index[at++] = w; });
-  });
+  build_csr(threads, n, wall_visit, lists.wall_begin, lists.wall_index);
   lists.position_at_build = p.position;
   lists.row_work.clear();
 }
