@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "silosense/dem/engine.h"
@@ -150,16 +151,31 @@ int scaling(int steps, double settle_s) {
   return 0;
 }
 
-}  // namespace
 
-int main(int argc, char** argv) {
+constexpr const char* kUsage =
+    "usage: dem_throughput [PARTICLES] [STEPS] [SETTLE_THREADS] [SETTLE_S]\n"
+    "       dem_throughput --scaling [STEPS] [SETTLE_S]\n";
+
+// argv[k] as a positive number, or `fallback` when absent; anything else is a usage error.
+double positive_arg(int argc, char** argv, int k, double fallback, const char* what) {
+  if (argc <= k) return fallback;
+  char* end = nullptr;
+  const double v = std::strtod(argv[k], &end);
+  if (end == argv[k] || *end != '\0' || !(v > 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string(what) + " must be a positive number, not \"" +
+                                argv[k] + "\"");
+  return v;
+}
+
+int run(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--scaling") {
-    return scaling(argc > 2 ? std::atoi(argv[2]) : 500, argc > 3 ? std::atof(argv[3]) : 0.15);
+    return scaling(static_cast<int>(positive_arg(argc, argv, 2, 500, "STEPS")),
+                   positive_arg(argc, argv, 3, 0.15, "SETTLE_S"));
   }
-  const int count = argc > 1 ? std::atoi(argv[1]) : 20000;
-  const int steps = argc > 2 ? std::atoi(argv[2]) : 2000;
-  const int settle_threads = argc > 3 ? std::atoi(argv[3]) : 2;
-  const double settle_s = argc > 4 ? std::atof(argv[4]) : 0.3;
+  const int count = static_cast<int>(positive_arg(argc, argv, 1, 20000, "PARTICLES"));
+  const int steps = static_cast<int>(positive_arg(argc, argv, 2, 2000, "STEPS"));
+  const int settle_threads = static_cast<int>(positive_arg(argc, argv, 3, 2, "SETTLE_THREADS"));
+  const double settle_s = positive_arg(argc, argv, 4, 0.3, "SETTLE_S");
   SystemSpec spec = bed(count);
   Engine e(spec);
   std::printf("bed: %zu particles, dt = %.3g s (critical %.3g s)\n", e.particle_count(),
@@ -179,4 +195,22 @@ int main(int argc, char** argv) {
   const double r2 = rate(e, 2, steps).wall;
   std::printf("speed-up 2 threads / 1 thread: %.2f\n", r2 / r1);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  try {
+    return run(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n%s", e.what(), kUsage);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
 }

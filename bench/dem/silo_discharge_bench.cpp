@@ -337,9 +337,19 @@ int main(int argc, char** argv) {
     }
     const SiloScenario s = parse_silo_scenario(read_text(argv[2]), argv[2]);
     const std::string dir = argv[3];
-    if (mode == "settle") return settle(s, dir, argc > 4 ? std::atoi(argv[4]) : 2);
-    if (mode == "export") return export_only(s, dir, argc > 4 ? std::atof(argv[4]) : 0.0);
-    return discharge(s, dir, std::atol(argv[4]), std::atoi(argv[5]), argc > 6 ? std::atof(argv[6]) : 0.0);
+    // argv[k] as a number >= `min`, or `fallback` when absent.
+    auto number = [&](int k, double fallback, double min, const char* what) {
+      if (argc <= k) return fallback;
+      char* end = nullptr;
+      const double v = std::strtod(argv[k], &end);
+      if (end == argv[k] || *end != '\0' || !(v >= min) || !std::isfinite(v))
+        throw io::InputError(fmt::format("{} must be a number >= {}, not \"{}\"", what, min, argv[k]));
+      return v;
+    };
+    if (mode == "settle") return settle(s, dir, static_cast<int>(number(4, 2, 1, "THREADS")));
+    if (mode == "export") return export_only(s, dir, number(4, 0.0, 0.0, "DT (0: auto)"));
+    return discharge(s, dir, static_cast<long>(number(4, 0, 1, "STEPS")),
+                     static_cast<int>(number(5, 0, 1, "THREADS")), number(6, 0.0, 0.0, "DT (0: auto)"));
   } catch (const io::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
