@@ -98,6 +98,8 @@ Engine settled_bed(int count, int threads, double fall_s, double quiet_s) {
   return e;
 }
 
+constexpr double kTileSettleS = 0.1;  // local damping on a tiled bed before it is timed
+
 // Width of the square box that bed(count) fills.
 double bed_width(int count) { return std::ceil(std::sqrt(count / 40.0)) * 0.0222; }
 
@@ -139,10 +141,18 @@ int scaling(int steps, double settle_s) {
     plane(Vec3(0, w, 0), -Vec3::UnitY());
     plane(Vec3::Zero(), Vec3::UnitZ());
     Engine e(spec);
-    e.step();  // lists and forces of the tiled bed before timing
-    std::printf("bed of %zu (%dx%d tiles): %.2f contacts per grain\n", e.particle_count(), n, n,
-                static_cast<double>(e.contact_count()) / static_cast<double>(e.particle_count()));
+    // The seed's side walls are gone between tiles, and its pressed edge grains push apart:
+    // without this the larger beds lost most of their contacts during the timed steps (1.2 ->
+    // 0.34 per grain at 80,000), so they did less work per grain than the 5,000 one.
+    e.set_threads(2);
+    e.set_local_damping(0.7);
+    e.advance(kTileSettleS);
+    e.set_local_damping(0.0);
+    const double before = static_cast<double>(e.contact_count()) / static_cast<double>(e.particle_count());
     cost[t] = 1e9 / rate(e, 1, steps).cpu;
+    std::printf("bed of %zu (%dx%d tiles): %.2f contacts per grain before, %.2f after the timed steps\n",
+                e.particle_count(), n, n, before,
+                static_cast<double>(e.contact_count()) / static_cast<double>(e.particle_count()));
   }
   const double lo = std::min({cost[0], cost[1], cost[2]});
   const double hi = std::max({cost[0], cost[1], cost[2]});
