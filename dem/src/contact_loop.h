@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "engine_state.h"
-#include "linear_pairs_sse.h"
+#include "linear_pairs_simd.h"
 #include "parallel_for.h"
 #include "silosense/dem/contact_model.h"
 
@@ -59,9 +59,11 @@ class ContactLoop {
     for (const Material& a : materials) {
       for (const Material& b : materials) params_.push_back(Params::combine(a, b, options));
     }
-    if constexpr (kTwoWide) {
-      two_wide_ = options.two_wide_pairs;
-      for (const Params& q : params_) two_wide_ &= q.ks > 0.0;  // the kernel has no ks = 0 exit
+    if constexpr (kVector) {
+      bool shear = true;
+      for (const Params& q : params_) shear &= q.ks > 0.0;  // the kernels have no ks = 0 exit
+      const int widest = cpu_has_avx() ? 4 : 2;
+      lanes_ = !shear ? 1 : options.pair_lanes == 0 ? widest : std::min(options.pair_lanes, widest);
     }
   }
 
@@ -98,7 +100,8 @@ class ContactLoop {
       return std::size_t{l.pair_begin[i]} + l.rev_begin[i] + l.wall_begin[i] + i;
     };
     parallel_two_loops_weighted(
-        s.threads, n, row_work, [&](std::size_t i) { pair_row(s, i); }, gather_work,
+        s.threads, n, row_work, [&](std::size_t lo, std::size_t hi) { pair_rows(s, lo, hi); },
+        gather_work,
         [&](std::size_t i) {
           gather(s, i);
           after(i);
@@ -140,13 +143,18 @@ class ContactLoop {
     return 1.0 / p.inv_inertia[i] + p.radius[i] * p.radius[i] / p.inv_mass[i];
   }
 
+  // Pass 1 for rows [lo, hi).
+  void pair_rows(EngineState& s, std::size_t lo, std::size_t hi) const {
+    if constexpr (kVector) {
+      if (lanes_ > 1) return pair_rows_vector(s, lo, hi);
+    }
+    for (std::size_t i = lo; i < hi; ++i) pair_row(s, i);
+  }
+
   // Pass 1 for row i. Row particle fields are read once per row (the compiler cannot keep them
   // in registers across the slot stores, which might alias them), the model is inlined
   // (flatten), and the arithmetic is the same expression for expression, so the bits are too.
   [[gnu::flatten]] void pair_row(EngineState& s, std::size_t i) const {
-    if constexpr (kTwoWide) {
-      if (two_wide_) return pair_row_two_wide(s, i);
-    }
     ParticleStore& p = s.particles;
     const NeighborLists& l = s.lists;
     ContactSlots& c = s.slots;
@@ -200,46 +208,25 @@ class ContactLoop {
     }
   }
 
-#if SILOSENSE_PAIR_SSE
-  static constexpr bool kTwoWide = std::is_same_v<M, LinearPfc>;
-  // pair_row for the linear model, touching contacts two at a time (linear_pairs_sse.h); the
-  // separated ones are cleared here as in pair_row.
-  [[gnu::flatten]] void pair_row_two_wide(EngineState& s, std::size_t i) const {
+#if SILOSENSE_PAIR_SIMD
+  static constexpr bool kVector = std::is_same_v<M, LinearPfc>;
+  // pair_rows for the linear model, touching contacts several at a time across rows
+  // (linear_pairs_simd.h).
+  void pair_rows_vector(EngineState& s, std::size_t lo, std::size_t hi) const {
     const ParticleStore& p = s.particles;
-    const NeighborLists& l = s.lists;
-    const Vec3 xi = p.position[i];
-    const double ri = p.radius[i];
-    const Params* row_params = &params_[static_cast<std::size_t>(p.material[i]) * count_];
-    auto params_of = [&](std::size_t j) -> const Params& {
-      return row_params[static_cast<std::size_t>(p.material[j])];
+    auto params_of = [&](std::size_t i, std::size_t j) -> const Params& {
+      return params(static_cast<std::size_t>(p.material[i]), static_cast<std::size_t>(p.material[j]));
     };
-    // Touching slots are collected without a branch (whether a listed pair touches is a coin
-    // toss the predictor loses), then done in pairs; clearing a pair that has just separated
-    // is rare, so that branch predicts well.
-    constexpr std::uint32_t kChunk = 64;
-    std::uint32_t touching[kChunk];
-    std::uint32_t m = 0;
-    auto flush = [&] {
-      std::uint32_t q = 0;
-      for (; q + 1 < m; q += 2) sse::linear_two(s, i, touching[q], touching[q + 1], params_of);
-      if (q < m) sse::linear_two(s, i, touching[q], touching[q], params_of);
-      m = 0;
-    };
-    for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
-      const std::size_t j = l.partner[k];
-      const double rsum = ri + p.radius[j];
-      const bool touch = !((xi - p.position[j]).squaredNorm() >= rsum * rsum);  // NaN: touch
-      touching[m] = k;
-      m += touch ? 1 : 0;
-      const bool separated = !touch & (s.slots.overlap[k] != 0.0);
-      if (separated) clear_pair(s.slots, k);
-      if (m == kChunk) flush();
+    auto clear = [&](std::uint32_t k) { clear_pair(s.slots, k); };
+    if (lanes_ == 4) {
+      avx::linear_rows(s, lo, hi, params_of, clear);
+    } else {
+      sse::linear_rows(s, lo, hi, params_of, clear);
     }
-    flush();
   }
 #else
-  static constexpr bool kTwoWide = false;
-  void pair_row_two_wide(EngineState&, std::size_t) const {}
+  static constexpr bool kVector = false;
+  void pair_rows_vector(EngineState&, std::size_t, std::size_t) const {}
 #endif
 
   // Pass 2 for particle i: gravity, its row slots, the slots where it is the partner, its walls,
@@ -313,7 +300,7 @@ class ContactLoop {
 
   std::size_t count_;
   std::vector<Params> params_;
-  bool two_wide_ = false;
+  int lanes_ = 1;  // contacts per vector in pass 1 (1: the scalar loop)
 };
 
 }  // namespace silosense::dem

@@ -50,13 +50,14 @@ std::size_t work_range_start(std::size_t n, std::size_t part, std::size_t parts,
 
 // Two loops over [0, n), the second after the first has finished everywhere, in one parallel
 // region (one fork and join instead of two), each thread given a contiguous range of about equal
-// work rather than of equal count. Each item runs exactly once per loop, on one thread, so the
+// work rather than of equal count. The first loop's body takes the thread's whole range
+// (lo, hi), the second's one item. Each item runs exactly once per loop, on one thread, so the
 // results are those of two parallel_for calls.
 template <class Work1, class Body1, class Work2, class Body2>
 void parallel_two_loops_weighted(int threads, std::size_t n, Work1&& work1, Body1&& body1,
                                  Work2&& work2, Body2&& body2) {
   if (threads <= 1 || n < kMinParallel) {
-    for (std::size_t i = 0; i < n; ++i) body1(i);
+    body1(std::size_t{0}, n);
     for (std::size_t i = 0; i < n; ++i) body2(i);
     return;
   }
@@ -64,8 +65,7 @@ void parallel_two_loops_weighted(int threads, std::size_t n, Work1&& work1, Body
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t end1 = work_range_start(n, t + 1, nt, work1);
-    for (std::size_t i = work_range_start(n, t, nt, work1); i < end1; ++i) body1(i);
+    body1(work_range_start(n, t, nt, work1), work_range_start(n, t + 1, nt, work1));
 #pragma omp barrier
     const std::size_t end2 = work_range_start(n, t + 1, nt, work2);
     for (std::size_t i = work_range_start(n, t, nt, work2); i < end2; ++i) body2(i);

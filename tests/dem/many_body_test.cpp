@@ -121,11 +121,12 @@ TEST(Determinism, SettlingIsIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(differing, 0u);
 }
 
-// Reference: the scalar pass 1 (LinearPfc::evaluate one contact at a time). The two-wide SSE
-// kernel does the same IEEE operations in the same order per lane, so a settling bed of two
-// grain materials (per-lane parameters; sticking and sliding contacts; separations that clear
-// slots) must come out bit for bit the same, with and without normal tension.
-TEST(Determinism, TwoWidePairKernelMatchesOneAtATime) {
+// Reference: the scalar pass 1 (LinearPfc::evaluate one contact at a time). The SSE (2 lanes)
+// and AVX (4 lanes, where the CPU has it) kernels do the same IEEE operations in the same order
+// per lane, so a settling bed of two grain materials (per-lane parameters; sticking and sliding
+// contacts; separations that clear slots; rows whose touching pairs do not fill the lanes) must
+// come out bit for bit the same, with and without normal tension.
+TEST(Determinism, VectorPairKernelsMatchOneAtATime) {
   Material soft = linear_material("soft", 1e5, 0.3, 0.5);
   Material hard = linear_material("hard", 3e5, 0.6, 0.2);
   hard.density = 1800.0;
@@ -134,26 +135,28 @@ TEST(Determinism, TwoWidePairKernelMatchesOneAtATime) {
   for (std::size_t i = 0; i < spec.particles.size(); i += 3) spec.particles[i].material = "hard";
   spec.run.gravity = Vec3(0, 0, -9.81);
   for (bool tension : {false, true}) {
-    auto run = [&](bool two_wide) {
+    auto run = [&](int lanes) {
       SystemSpec s = spec;
       s.run.model_options.normal_tension = tension;
-      s.run.model_options.two_wide_pairs = two_wide;
+      s.run.model_options.pair_lanes = lanes;
       Engine e(s);
       for (int k = 0; k < 4000; ++k) e.step();
       EXPECT_GT(e.neighbor_rebuilds(), 2u);
       EXPECT_GT(e.contact_count(), 1000u);
       return e.frame();
     };
-    const io::Frame one = run(false);
-    const io::Frame two = run(true);
-    ASSERT_EQ(one.size(), two.size());
-    std::size_t differing = 0;
-    for (std::size_t i = 0; i < one.size(); ++i) {
-      differing += one.id[i] != two.id[i] || one.position[i] != two.position[i] ||
-                   one.velocity[i] != two.velocity[i] ||
-                   one.angular_velocity[i] != two.angular_velocity[i];
+    const io::Frame one = run(1);
+    for (int lanes : {2, 4}) {
+      const io::Frame vec = run(lanes);
+      ASSERT_EQ(one.size(), vec.size());
+      std::size_t differing = 0;
+      for (std::size_t i = 0; i < one.size(); ++i) {
+        differing += one.id[i] != vec.id[i] || one.position[i] != vec.position[i] ||
+                     one.velocity[i] != vec.velocity[i] ||
+                     one.angular_velocity[i] != vec.angular_velocity[i];
+      }
+      EXPECT_EQ(differing, 0u) << "normal_tension " << tension << ", " << lanes << " lanes";
     }
-    EXPECT_EQ(differing, 0u) << "normal_tension " << tension;
   }
 }
 

@@ -36,9 +36,10 @@ struct ModelOptions {
   // separating spheres together (PFC dashpot mode 1, LIGGGHTS' default). true: the linear
   // dashpot may turn the force attractive, which gives the textbook restitution formula.
   bool normal_tension = false;
-  // The linear model evaluates touching contacts two at a time in SSE lanes, with the same bits
-  // as one at a time; false forces one at a time (for the test that compares the two).
-  bool two_wide_pairs = true;
+  // The linear model evaluates touching contacts several at a time in vector lanes, with the
+  // same bits as one at a time: 0 takes the widest this CPU has (4 with AVX, else 2); 1, 2 or 4
+  // ask for that many (at most the widest), for the test that compares them.
+  int pair_lanes = 0;
 };
 
 // "material.NAME.KEY = value is out of range: rule" lines for the model's checks.
