@@ -26,6 +26,9 @@ if(SILOSENSE_NATIVE)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=x86-64-v2)
 endif()
+# No fused multiply-add contraction: the vector pair kernels (dem/src/linear_pairs_simd.h) must
+# round as the scalar one does, and a native build then gives the portable build's bits.
+add_compile_options(-ffp-contract=off)
 if(SILOSENSE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
