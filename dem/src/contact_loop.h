@@ -84,8 +84,9 @@ class ContactLoop {
     const std::size_t n = s.particles.size();
     NeighborLists& l = s.lists;
     // Threads split the particles by work, not by count: grains in the bed have many contacts,
-    // those falling below the gate none. Measured on the quick bed: a touching pair costs
-    // about three listed ones in pass 1; a particle about one.
+    // those falling below the gate none. In pass 1 a touching pair weighs 4 listed ones and a
+    // particle 1 (which left 5 % imbalance on the quick bed); the weights are taken from the
+    // overlaps once per list build.
     if (l.row_work.size() != n + 1) {
       l.row_work.assign(n + 1, 0);
       for (std::size_t i = 0; i < n; ++i) {
