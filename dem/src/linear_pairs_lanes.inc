@@ -3,13 +3,19 @@
 //   D, kLanes                       the vector type and its number of doubles
 //   make(const double (&)[kLanes])  a vector from per-lane values
 //   splat, neg, sqrt, select(mask, a, b), less, greater, equal, zero
-//   load3(ptrs) / store3(v, ptrs) / store1(v, ptrs): 3 (or 1) consecutive doubles per lane
+//   store1(v, ptrs), and after this file load3(ptrs) / store3(v, ptrs): 1 (or 3) consecutive
+//   doubles at each lane's pointer
 // Every lane does LinearPfc::evaluate's IEEE operations in Eigen's order, so each lane's bits
 // are the scalar kernel's.
 
 struct V3 {
   D x, y, z;
 };
+// Defined by the including file after this one (they need V3).
+template <class P>
+V3 load3(const P& ptr);
+template <class P>
+void store3(const V3& v, const P& ptr);
 inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline V3 operator*(D s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }

@@ -73,11 +73,6 @@ inline D less(D a, D b) { return _mm_cmplt_pd(a, b); }
 inline D greater(D a, D b) { return _mm_cmpgt_pd(a, b); }
 inline D equal(D a, D b) { return _mm_cmpeq_pd(a, b); }
 inline D zero() { return _mm_setzero_pd(); }
-struct V3;
-template <class P>
-V3 load3(const P& ptr);
-template <class P>
-void store3(const V3& v, const P& ptr);
 template <class P>
 inline void store1(D v, const P& ptr) {
   _mm_storel_pd(ptr[0], v);
@@ -126,11 +121,6 @@ inline D less(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }     // as uc
 inline D greater(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
 inline D equal(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
 inline D zero() { return _mm256_setzero_pd(); }
-struct V3;
-template <class P>
-V3 load3(const P& ptr);
-template <class P>
-void store3(const V3& v, const P& ptr);
 template <class P>
 inline void store1(D v, const P& ptr) {
   const __m128d lo = _mm256_castpd256_pd128(v), hi = _mm256_extractf128_pd(v, 1);
