@@ -12,6 +12,17 @@ namespace {
 using testing::linear_material;
 using testing::sphere;
 
+// Particles whose id, position, velocity or spin differ in any bit between two frames of the
+// same size.
+std::size_t particles_differing(const io::Frame& a, const io::Frame& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    n += a.id[i] != b.id[i] || a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i] ||
+         a.angular_velocity[i] != b.angular_velocity[i];
+  }
+  return n;
+}
+
 // n^3 spheres of radius r on a lattice of spacing a inside a closed box of six planes.
 SystemSpec box_of_spheres(int n, double r, double a, double speed, const Material& m,
                           unsigned seed) {
@@ -113,12 +124,7 @@ TEST(Determinism, SettlingIsIdenticalForOneAndTwoThreads) {
   const io::Frame one = run(1);
   const io::Frame two = run(2);
   ASSERT_EQ(one.size(), two.size());
-  std::size_t differing = 0;
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    differing += one.id[i] != two.id[i] || one.position[i] != two.position[i] ||
-                 one.angular_velocity[i] != two.angular_velocity[i];
-  }
-  EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(particles_differing(one, two), 0u);
 }
 
 // Reference: the scalar pass 1 (LinearPfc::evaluate one contact at a time). The SSE (2 lanes)
@@ -149,13 +155,7 @@ TEST(Determinism, VectorPairKernelsMatchOneAtATime) {
     for (int lanes : {2, 4}) {
       const io::Frame vec = run(lanes);
       ASSERT_EQ(one.size(), vec.size());
-      std::size_t differing = 0;
-      for (std::size_t i = 0; i < one.size(); ++i) {
-        differing += one.id[i] != vec.id[i] || one.position[i] != vec.position[i] ||
-                     one.velocity[i] != vec.velocity[i] ||
-                     one.angular_velocity[i] != vec.angular_velocity[i];
-      }
-      EXPECT_EQ(differing, 0u) << "normal_tension " << tension << ", " << lanes << " lanes";
+      EXPECT_EQ(particles_differing(one, vec), 0u) << "normal_tension " << tension << ", " << lanes << " lanes";
     }
   }
 }
