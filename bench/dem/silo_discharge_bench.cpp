@@ -23,11 +23,13 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "silosense/dem/engine.h"
 #include "silosense/dem/silo_run.h"
@@ -151,34 +153,86 @@ void export_liggghts(const SiloScenario& s, const io::Frame& bed, const Engine& 
   const double R = g.radius_m;
   const double margin = 2.0 * s.silo.fill.radius_max_m;
 
-  // Mean masses for LIGGGHTS' per-type-pair damping (gamma_n per unit effective mass): silosense
-  // uses c = 2 beta sqrt(m* k) per contact; LIGGGHTS needs one gamma = c / m* per type pair, so
-  // it gets 2 beta sqrt(k / m*) at the mean m* (pairs: m/2, walls: m). The radii span 1.5x (the
-  // masses 3.4x), so the heaviest pairs get about 1.3x silosense's damping and the lightest 0.7x.
+  // LIGGGHTS' damping is one coefficient per atom-type pair (gamma per unit effective mass,
+  // absolute_damping off); silosense's is per contact, c = 2 beta sqrt(m* k). The grains are
+  // therefore sorted into kSizeClasses equal radius bins, one atom type each, and every type pair
+  // gets 2 beta sqrt(k / m*) at its bins' mean masses (grain-wall pairs: m* = m). With radii
+  // spanning 1.5x and 16 bins, a contact's damping is within about 2 % of silosense's; one type at
+  // the mean mass (the former export) was off by -30 % to +30 %. The 17 types cost LIGGGHTS
+  // 3-5 % of its speed (docs/performance.md).
+  constexpr int kSizeClasses = 16;
+  const int wall_type = kSizeClasses + 1;
+  double r_lo = bed.radius.empty() ? 0.0 : bed.radius[0], r_hi = r_lo;
+  for (double r : bed.radius) r_lo = std::min(r_lo, r), r_hi = std::max(r_hi, r);
+  auto size_class = [&](double r) {
+    if (r_hi <= r_lo) return 0;
+    return std::min(kSizeClasses - 1, static_cast<int>((r - r_lo) / (r_hi - r_lo) * kSizeClasses));
+  };
+  std::vector<double> class_mass(kSizeClasses, 0.0);
+  std::vector<int> class_count(kSizeClasses, 0);
+  for (double r : bed.radius) {
+    class_mass[static_cast<std::size_t>(size_class(r))] +=
+        grain.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    ++class_count[static_cast<std::size_t>(size_class(r))];
+  }
   double mean_mass = 0.0;
-  for (double r : bed.radius) mean_mass += grain.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  mean_mass /= static_cast<double>(bed.size());
+  for (int c = 0; c < kSizeClasses; ++c) mean_mass += class_mass[static_cast<std::size_t>(c)];
+  mean_mass /= static_cast<double>(std::max<std::size_t>(bed.size(), 1));
+  for (int c = 0; c < kSizeClasses; ++c) {  // an empty bin gets the mean (no grain uses it)
+    auto& m = class_mass[static_cast<std::size_t>(c)];
+    const int n = class_count[static_cast<std::size_t>(c)];
+    m = n > 0 ? m / n : mean_mass;
+  }
   const double kn_pp = series(grain.kn, grain.kn), ks_pp = series(grain.ks, grain.ks);
   const double kn_pw = series(grain.kn, wall.kn), ks_pw = series(grain.ks, wall.ks);
   const double bn_pp = grain.damping_normal, bs_pp = grain.damping_shear;
   const double bn_pw = 0.5 * (grain.damping_normal + wall.damping_normal);
   const double bs_pw = 0.5 * (grain.damping_shear + wall.damping_shear);
-  const double m_pp = 0.5 * mean_mass, m_pw = mean_mass;
   auto gamma = [](double beta, double k, double m) { return 2.0 * beta * std::sqrt(k / m); };
   const double mu_pp = grain.friction, mu_pw = std::min(grain.friction, wall.friction);
+  // One peratomtypepair matrix, row-major over types 1..wall_type.
+  auto matrix = [&](double pp, double pw, auto per_pair) {
+    std::string out;
+    for (int a = 1; a <= wall_type; ++a)
+      for (int b = 1; b <= wall_type; ++b) {
+        double v = a == wall_type || b == wall_type ? pw : pp;
+        if (per_pair) {
+          if (a == wall_type && b == wall_type) v = 0.0;  // wall-wall: never in contact
+          else if (a == wall_type || b == wall_type)
+            v = per_pair(-1, std::min(a, b) - 1);
+          else v = per_pair(a - 1, b - 1);
+        }
+        out += fmt::format(" {:.9g}", v);
+      }
+    return out;
+  };
+  using PerPair = std::function<double(int, int)>;
+  auto m_eff = [&](int a, int b) {  // a < 0: grain of class b against a wall
+    const double mb = class_mass[static_cast<std::size_t>(b)];
+    if (a < 0) return mb;
+    const double ma = class_mass[static_cast<std::size_t>(a)];
+    return ma * mb / (ma + mb);
+  };
+  const PerPair gn = [&](int a, int b) {
+    return a < 0 ? gamma(bn_pw, kn_pw, m_eff(a, b)) : gamma(bn_pp, kn_pp, m_eff(a, b));
+  };
+  const PerPair gt = [&](int a, int b) {
+    return a < 0 ? gamma(bs_pw, ks_pw, m_eff(a, b)) : gamma(bs_pp, ks_pp, m_eff(a, b));
+  };
 
   {
     std::ofstream out(dir + "/data.silo");
     out << fmt::format("LIGGGHTS data file: settled bed of {} (exported by silo_discharge_bench)\n\n",
                        s.name);
-    out << fmt::format("{} atoms\n2 atom types\n\n", bed.size());
+    out << fmt::format("{} atoms\n{} atom types\n\n", bed.size(), wall_type);
     out << fmt::format("{:.9g} {:.9g} xlo xhi\n{:.9g} {:.9g} ylo yhi\n{:.9g} {:.9g} zlo zhi\n\n",
                        -R - margin, R + margin, -R - margin, R + margin, exit_z(s), top_z(s));
     out << "Atoms\n\n";
     for (std::size_t i = 0; i < bed.size(); ++i) {
       const auto& x = bed.position[i];
-      out << fmt::format("{} 1 {:.12g} {:.12g} {:.12g} {:.12g} {:.12g}\n", bed.id[i] + 1,
-                         2.0 * bed.radius[i], grain.density, x[0], x[1], x[2]);
+      out << fmt::format("{} {} {:.12g} {:.12g} {:.12g} {:.12g} {:.12g}\n", bed.id[i] + 1,
+                         size_class(bed.radius[i]) + 1, 2.0 * bed.radius[i], grain.density, x[0],
+                         x[1], x[2]);
     }
     out << "\nVelocities\n\n";
     for (std::size_t i = 0; i < bed.size(); ++i) {
@@ -188,12 +242,12 @@ void export_liggghts(const SiloScenario& s, const io::Frame& bed, const Engine& 
   }
   write_floor_stl(dir + "/floor.stl", R + margin, g.floor_z_m, gate_outline(g.gates[0]));
 
-  auto pair4 = [](double pp, double pw) { return fmt::format("{:.9g} {:.9g} {:.9g} {:.9g}", pp, pw, pw, pw); };
   const double skin = s.system.run.neighbor_skin_ratio * s.silo.fill.radius_max_m;
   std::ofstream out(dir + "/in.discharge");
   out << fmt::format(R"(# Discharge of the settled bed of {name}, exported by silo_discharge_bench.
 # Same grains, walls, contact law and time step as silosense's linear_pfc (pair stiffnesses in
-# series as PFC combines them; damping at the mean effective mass, see silo_discharge_bench.cpp).
+# series as PFC combines them; grains typed by size class so that the per-type-pair damping
+# follows silosense's per-contact 2 beta sqrt(m* k), see silo_discharge_bench.cpp).
 # Run: liggghts -in in.discharge -var steps N -var chunks K
 atom_style      granular
 atom_modify     map array
@@ -206,20 +260,20 @@ read_data       data.silo
 neighbor        {skin:.9g} bin
 neigh_modify    delay 0
 
-fix m1 all property/global kn peratomtypepair 2 {kn}
-fix m2 all property/global kt peratomtypepair 2 {kt}
-fix m3 all property/global gamman peratomtypepair 2 {gn}
-fix m4 all property/global gammat peratomtypepair 2 {gt}
-fix m5 all property/global coefficientFriction peratomtypepair 2 {mu}
+fix m1 all property/global kn peratomtypepair {nt} {kn}
+fix m2 all property/global kt peratomtypepair {nt} {kt}
+fix m3 all property/global gamman peratomtypepair {nt} {gn}
+fix m4 all property/global gammat peratomtypepair {nt} {gt}
+fix m5 all property/global coefficientFriction peratomtypepair {nt} {mu}
 
 pair_style      gran model hooke/stiffness tangential history limitForce on
 pair_coeff      * *
 timestep        {dt:.12g}
 
 fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
-fix floor all mesh/surface file floor.stl type 2
+fix floor all mesh/surface file floor.stl type {nt}
 fix walls all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes floor limitForce on
-fix cyl all wall/gran model hooke/stiffness tangential history primitive type 2 zcylinder {R:.9g} 0.0 0.0 limitForce on
+fix cyl all wall/gran model hooke/stiffness tangential history primitive type {nt} zcylinder {R:.9g} 0.0 0.0 limitForce on
 fix integr all nve/sphere
 
 # Grains that fall through the gate leave the box through its bottom (4 r_max below the floor).
@@ -238,10 +292,10 @@ jump            SELF again
 print           "MASS_END ${{m}}"
 )",
                      fmt::arg("name", s.name), fmt::arg("skin", skin),
-                     fmt::arg("kn", pair4(kn_pp, kn_pw)), fmt::arg("kt", pair4(ks_pp, ks_pw)),
-                     fmt::arg("gn", pair4(gamma(bn_pp, kn_pp, m_pp), gamma(bn_pw, kn_pw, m_pw))),
-                     fmt::arg("gt", pair4(gamma(bs_pp, ks_pp, m_pp), gamma(bs_pw, ks_pw, m_pw))),
-                     fmt::arg("mu", pair4(mu_pp, mu_pw)), fmt::arg("dt", e.time_step_s()),
+                     fmt::arg("nt", wall_type), fmt::arg("kn", matrix(kn_pp, kn_pw, PerPair{})),
+                     fmt::arg("kt", matrix(ks_pp, ks_pw, PerPair{})),
+                     fmt::arg("gn", matrix(0.0, 0.0, gn)), fmt::arg("gt", matrix(0.0, 0.0, gt)),
+                     fmt::arg("mu", matrix(mu_pp, mu_pw, PerPair{})), fmt::arg("dt", e.time_step_s()),
                      fmt::arg("R", R));
 }
 

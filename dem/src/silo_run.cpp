@@ -127,6 +127,15 @@ std::vector<PlacedSphere> spheres_of(const Engine& e) {
   return out;
 }
 
+}  // namespace
+
+double phase_eta_s(double wall_s, double simulated_s, double phase_time, double limit) {
+  if (wall_s <= 0 || simulated_s <= 0 || limit <= phase_time) return -1.0;
+  return wall_s / simulated_s * (limit - phase_time);
+}
+
+namespace {
+
 class Reporter {
  public:
   Reporter(const SiloRunOptions& o) : options_(o), start_(Clock::now()), last_(start_) {}
@@ -155,12 +164,11 @@ class Reporter {
     if (phase != phase_) {
       phase_ = phase;
       phase_start_ = now;
+      phase_time_at_start_ = phase_time;  // > 0 when this process resumed mid-phase
     }
-    // Time-based phases: the wall time per simulated second so far, over what is left.
     const double phase_wall = std::chrono::duration<double>(now - phase_start_).count();
-    if (phase != SiloPhase::kFill && phase != SiloPhase::kDone && phase_time > 0 &&
-        limit > phase_time)
-      p.eta_s = phase_wall / phase_time * (limit - phase_time);
+    if (phase != SiloPhase::kFill && phase != SiloPhase::kDone)
+      p.eta_s = phase_eta_s(phase_wall, phase_time - phase_time_at_start_, phase_time, limit);
     options_.progress(p);
   }
   void count(const Engine& e, std::int64_t steps) {
@@ -175,6 +183,7 @@ class Reporter {
   const SiloRunOptions& options_;
   Clock::time_point start_, last_, phase_start_;
   SiloPhase phase_ = SiloPhase::kDone;
+  double phase_time_at_start_ = 0.0;
   double particle_steps_ = 0.0;
   double wall_before_ = 0.0;
 };

@@ -151,3 +151,13 @@ TEST(SiloSpec, GateGeometryHelpers) {
   EXPECT_FALSE(dem::gate_contains(g, 0.12, 0.0, 0.04));
   EXPECT_EQ(dem::gate_outline(g, 16).size(), 16u);
 }
+
+// A run resumed 12 s into a 40 s discharge that then makes 0.03 s in 10 wall seconds has
+// (40 - 12.03) / 0.003 s left. The phase time it inherited is not its own progress: dividing by
+// it gave "ETA 123 s" on the thesis model 1 run with about 9,500 s to go.
+TEST(SiloProgress, EtaCountsOnlyThisProcessesPartOfThePhase) {
+  EXPECT_NEAR(dem::phase_eta_s(10.0, 0.03, 12.03, 40.0), (40.0 - 12.03) / 0.003, 1e-6);
+  EXPECT_NEAR(dem::phase_eta_s(5.0, 2.0, 2.0, 10.0), 20.0, 1e-12);  // a run from the start
+  EXPECT_LT(dem::phase_eta_s(10.0, 0.0, 12.0, 40.0), 0.0);           // no rate yet
+  EXPECT_LT(dem::phase_eta_s(10.0, 1.0, 40.0, 40.0), 0.0);           // at the limit
+}

@@ -40,6 +40,11 @@ struct SiloProgress {
   double eta_s = -1.0;                // wall seconds to the phase's limit; < 0 when unknown
 };
 
+// Wall seconds to a phase's limit at the rate this process has made: `wall_s` spent on
+// `simulated_s` of the phase since the process started it (a resumed run counts only its own
+// part, not the phase time it inherited). < 0 when there is no rate yet or nothing is left.
+double phase_eta_s(double wall_s, double simulated_s, double phase_time, double limit);
+
 struct SiloRunOptions {
   int threads = 0;  // 0: the scenario's run.threads
   std::function<void(const SiloProgress&)> progress;
