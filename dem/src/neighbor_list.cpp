@@ -107,7 +107,28 @@ void build_csr(int threads, std::size_t n, Visit&& visit, std::vector<std::uint3
 }  // namespace
 
 std::vector<std::uint32_t> cell_order(const ParticleStore& p, double cell_size) {
-  return make_grid(p, cell_size).members;
+  // Cells row by row, x fastest, z slowest, unless the bed is flat: then its longest axis
+  // varies slowest. Threads take contiguous ranges, so their boundaries are planes across the
+  // slowest axis; a flat bed cut into z slabs had every contact between its few layers cross
+  // threads (the 3,000-grain bed: 2 threads 27 % faster with the long axis slowest). A bed less
+  // than twice as wide as high keeps z slowest: there y slowest was 2-4 % slower on 1 thread.
+  const CellGrid g = make_grid(p, cell_size);
+  const std::size_t n = p.size();
+  std::array<int, 3> axis{0, 1, 2};  // fastest first
+  const int longest = g.dims[0] >= g.dims[1] ? 0 : 1;
+  if (g.dims[longest] >= 2 * g.dims[2]) axis = {1 - longest, 2, longest};
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = g.cell_of[i];
+    const std::array<long, 3> at{c % g.dims[0], (c / g.dims[0]) % g.dims[1], c / (g.dims[0] * g.dims[1])};
+    key[i] = static_cast<std::uint64_t>((at[axis[2]] * g.dims[axis[1]] + at[axis[1]]) * g.dims[axis[0]] +
+                                        at[axis[0]]);
+  }
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  return order;
 }
 
 void build_neighbor_lists(const ParticleStore& p, const std::vector<PreparedWall>& walls,

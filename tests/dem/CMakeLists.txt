@@ -12,3 +12,6 @@ if(TARGET dem_scenario_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
   target_compile_definitions(dem_scenario_tests PRIVATE DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/triaxial.cmake)
+# White-box: the spatial re-sort is internal to dem/ (dem/src/neighbor_list.h).
+silosense_test(dem_cell_order_tests SOURCES cell_order_test.cpp LIBS silosense::dem LABEL unit)
+target_include_directories(dem_cell_order_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
