@@ -190,34 +190,34 @@ void export_liggghts(const SiloScenario& s, const io::Frame& bed, const Engine& 
   const double bs_pw = 0.5 * (grain.damping_shear + wall.damping_shear);
   auto gamma = [](double beta, double k, double m) { return 2.0 * beta * std::sqrt(k / m); };
   const double mu_pp = grain.friction, mu_pw = std::min(grain.friction, wall.friction);
-  // One peratomtypepair matrix, row-major over types 1..wall_type.
-  auto matrix = [&](double pp, double pw, auto per_pair) {
-    std::string out;
-    for (int a = 1; a <= wall_type; ++a)
-      for (int b = 1; b <= wall_type; ++b) {
-        double v = a == wall_type || b == wall_type ? pw : pp;
-        if (per_pair) {
-          if (a == wall_type && b == wall_type) v = 0.0;  // wall-wall: never in contact
-          else if (a == wall_type || b == wall_type)
-            v = per_pair(-1, std::min(a, b) - 1);
-          else v = per_pair(a - 1, b - 1);
-        }
-        out += fmt::format(" {:.9g}", v);
-      }
-    return out;
-  };
+  // A pair's value from its grain classes (a < 0: a grain of class b against a wall); the
+  // wall-wall entry is 0 for the damping and unused by LIGGGHTS.
   using PerPair = std::function<double(int, int)>;
-  auto m_eff = [&](int a, int b) {  // a < 0: grain of class b against a wall
+  auto m_eff = [&](int a, int b) {
     const double mb = class_mass[static_cast<std::size_t>(b)];
     if (a < 0) return mb;
     const double ma = class_mass[static_cast<std::size_t>(a)];
     return ma * mb / (ma + mb);
+  };
+  auto constant = [](double pp, double pw) -> PerPair {
+    return [=](int a, int) { return a < 0 ? pw : pp; };
   };
   const PerPair gn = [&](int a, int b) {
     return a < 0 ? gamma(bn_pw, kn_pw, m_eff(a, b)) : gamma(bn_pp, kn_pp, m_eff(a, b));
   };
   const PerPair gt = [&](int a, int b) {
     return a < 0 ? gamma(bs_pw, ks_pw, m_eff(a, b)) : gamma(bs_pp, ks_pp, m_eff(a, b));
+  };
+  // One peratomtypepair matrix, row-major over types 1..wall_type.
+  auto matrix = [&](const PerPair& f, double wall_wall) {
+    std::string out;
+    for (int a = 1; a <= wall_type; ++a)
+      for (int b = 1; b <= wall_type; ++b) {
+        const bool wa = a == wall_type, wb = b == wall_type;
+        const double v = wa && wb ? wall_wall : wa || wb ? f(-1, std::min(a, b) - 1) : f(a - 1, b - 1);
+        out += fmt::format(" {:.9g}", v);
+      }
+    return out;
   };
 
   {
@@ -292,10 +292,10 @@ jump            SELF again
 print           "MASS_END ${{m}}"
 )",
                      fmt::arg("name", s.name), fmt::arg("skin", skin),
-                     fmt::arg("nt", wall_type), fmt::arg("kn", matrix(kn_pp, kn_pw, PerPair{})),
-                     fmt::arg("kt", matrix(ks_pp, ks_pw, PerPair{})),
-                     fmt::arg("gn", matrix(0.0, 0.0, gn)), fmt::arg("gt", matrix(0.0, 0.0, gt)),
-                     fmt::arg("mu", matrix(mu_pp, mu_pw, PerPair{})), fmt::arg("dt", e.time_step_s()),
+                     fmt::arg("nt", wall_type), fmt::arg("kn", matrix(constant(kn_pp, kn_pw), kn_pw)),
+                     fmt::arg("kt", matrix(constant(ks_pp, ks_pw), ks_pw)),
+                     fmt::arg("gn", matrix(gn, 0.0)), fmt::arg("gt", matrix(gt, 0.0)),
+                     fmt::arg("mu", matrix(constant(mu_pp, mu_pw), mu_pw)), fmt::arg("dt", e.time_step_s()),
                      fmt::arg("R", R));
 }
 

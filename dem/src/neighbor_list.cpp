@@ -112,11 +112,11 @@ std::vector<std::uint32_t> cell_order(const ParticleStore& p, double cell_size) 
   // slowest axis; a flat bed cut into z slabs had every contact between its few layers cross
   // threads (the 3,000-grain bed: 2 threads 27 % faster with the long axis slowest). A bed less
   // than twice as wide as high keeps z slowest: there y slowest was 2-4 % slower on 1 thread.
-  const CellGrid g = make_grid(p, cell_size);
-  const std::size_t n = p.size();
-  std::array<int, 3> axis{0, 1, 2};  // fastest first
+  CellGrid g = make_grid(p, cell_size);
   const int longest = g.dims[0] >= g.dims[1] ? 0 : 1;
-  if (g.dims[longest] >= 2 * g.dims[2]) axis = {1 - longest, 2, longest};
+  if (g.dims[longest] < 2 * g.dims[2]) return std::move(g.members);  // already x fastest
+  const std::size_t n = p.size();
+  const std::array<int, 3> axis{1 - longest, 2, longest};  // fastest first
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const long c = g.cell_of[i];
