@@ -19,6 +19,31 @@
 
 namespace silosense::dem {
 
+// Touching pairs collected for the lanes: (row, slot) appended at m, handed over kLanes at a
+// time when kChunk are pending (room is left for a 4-wide append past kChunk), the last group
+// padded with its last pair.
+template <int kLanes, class Lanes>
+struct LaneBatch {
+  static constexpr std::uint32_t kChunk = 64;
+  struct Pending {
+    alignas(16) std::uint32_t row[kChunk + 2 * kLanes];
+    alignas(16) std::uint32_t slot[kChunk + 2 * kLanes];
+    std::uint32_t m = 0;
+  };
+  const Lanes& lanes;
+  Pending pending{};
+  void flush() {
+    auto& [row, slot, m] = pending;
+    if (m == 0) return;
+    for (std::uint32_t q = m; q % kLanes != 0; ++q) {
+      row[q] = row[m - 1];
+      slot[q] = slot[m - 1];
+    }
+    for (std::uint32_t q = 0; q < m; q += kLanes) lanes(&row[q], &slot[q]);
+    m = 0;
+  }
+};
+
 // The touching pairs of rows [lo, hi), collected without a branch (whether a listed pair
 // touches is a coin toss the predictor loses) and handed to `lanes(rows, slots)` kLanes at a
 // time across row ends, the last group padded with its last pair; separated pairs are handed to
@@ -29,18 +54,8 @@ template <int kLanes, class Lanes, class Clear>
                                                       const Clear& clear) {
   const ParticleStore& p = s.particles;
   const NeighborLists& l = s.lists;
-  constexpr std::uint32_t kChunk = 64;
-  std::uint32_t row[kChunk + kLanes];
-  std::uint32_t slot[kChunk + kLanes];
-  std::uint32_t m = 0;
-  auto flush = [&] {
-    for (std::uint32_t q = m; q % kLanes != 0; ++q) {
-      row[q] = row[m - 1];
-      slot[q] = slot[m - 1];
-    }
-    for (std::uint32_t q = 0; q < m; q += kLanes) lanes(&row[q], &slot[q]);
-    m = 0;
-  };
+  LaneBatch<kLanes, Lanes> batch{lanes};
+  auto& [row, slot, m] = batch.pending;
   for (std::size_t i = lo; i < hi; ++i) {
     const Vec3 xi = p.position[i];
     const double ri = p.radius[i];
@@ -53,10 +68,10 @@ template <int kLanes, class Lanes, class Clear>
       m += touch ? 1 : 0;
       const bool separated = !touch & (s.slots.overlap[k] != 0.0);
       if (separated) clear(k);
-      if (m >= kChunk) flush();
+      if (m >= batch.kChunk) batch.flush();
     }
   }
-  if (m > 0) flush();
+  batch.flush();
 }
 
 namespace sse {
@@ -100,7 +115,8 @@ template <class ParamsOf, class Clear>
 inline void linear_rows(EngineState& s, std::size_t lo, std::size_t hi, const ParamsOf& params,
                         const Clear& clear) {
   touching_in_groups<kLanes>(
-      s, lo, hi, [&](const std::uint32_t* r, const std::uint32_t* k) { linear_lanes(s, r, k, params); },
+      s, lo, hi,
+      [&](const std::uint32_t* r, const std::uint32_t* k) { linear_lanes(s, r, k, params); },
       clear);
 }
 
@@ -117,7 +133,7 @@ inline D splat(double a) { return _mm256_set1_pd(a); }
 inline D neg(D a) { return _mm256_xor_pd(a, _mm256_set1_pd(-0.0)); }
 inline D sqrt(D a) { return _mm256_sqrt_pd(a); }
 inline D select(D mask, D a, D b) { return _mm256_blendv_pd(b, a, mask); }
-inline D less(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }     // as ucomisd: false on NaN
+inline D less(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }  // as ucomisd: false on NaN
 inline D greater(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
 inline D equal(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
 inline D zero() { return _mm256_setzero_pd(); }
@@ -135,10 +151,10 @@ inline void store1(D v, const P& ptr) {
 template <class P>
 V3 load3(const P& ptr) {
   // (x, y) of lanes 0 and 2 in one register, of lanes 1 and 3 in another, then unpacked.
-  const D ac = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(ptr[0])),
-                                    _mm_loadu_pd(ptr[2]), 1);
-  const D bd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(ptr[1])),
-                                    _mm_loadu_pd(ptr[3]), 1);
+  const D ac =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(ptr[0])), _mm_loadu_pd(ptr[2]), 1);
+  const D bd =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(ptr[1])), _mm_loadu_pd(ptr[3]), 1);
   return V3{_mm256_unpacklo_pd(ac, bd), _mm256_unpackhi_pd(ac, bd),
             _mm256_set_pd(ptr[3][2], ptr[2][2], ptr[1][2], ptr[0][2])};
 }
@@ -153,12 +169,88 @@ void store3(const V3& v, const P& ptr) {
   store1(v.z, std::array<double*, 4>{ptr[0] + 2, ptr[1] + 2, ptr[2] + 2, ptr[3] + 2});
 }
 
+// For each 4-bit lane mask, the lanes whose bit is set, in order (the rest left at lane 0);
+// for each count of valid lanes, a maskload mask of them.
+struct LaneCompress {
+  alignas(16) std::int32_t lanes[16][4];
+  alignas(32) std::int64_t valid[5][4];
+  constexpr LaneCompress() : lanes{}, valid{} {
+    for (int mask = 0; mask < 16; ++mask) {
+      int q = 0;
+      for (int l = 0; l < 4; ++l) {
+        if (mask & (1 << l)) lanes[mask][q++] = l;
+      }
+    }
+    for (int n = 0; n <= 4; ++n) {
+      for (int l = 0; l < n; ++l) valid[n][l] = -1;
+    }
+  }
+};
+inline constexpr LaneCompress kCompress{};
+
+// touching_in_groups with the distance test four list entries of a row at a time: the same
+// IEEE operations per entry (so the same touching pairs, in the same order), and the touching
+// slots appended with a lane-compress table instead of one conditional increment per entry.
+template <class Lanes, class Clear>
+[[gnu::always_inline]] inline void touching_in_groups4(EngineState& s, std::size_t lo,
+                                                       std::size_t hi, const Lanes& lanes,
+                                                       const Clear& clear) {
+  const ParticleStore& p = s.particles;
+  const NeighborLists& l = s.lists;
+  const std::uint32_t* const partner = l.partner.data();
+  const double* const radius = p.radius.data();
+  const double* const overlap = s.slots.overlap.data();
+  LaneBatch<kLanes, Lanes> batch{lanes};
+  auto& [row, slot, m] = batch.pending;
+  for (std::size_t i = lo; i < hi; ++i) {
+    const std::uint32_t begin = l.pair_begin[i];
+    const std::uint32_t end = l.pair_begin[i + 1];
+    if (begin == end) continue;
+    const V3 xi{splat(p.position[i].x()), splat(p.position[i].y()), splat(p.position[i].z())};
+    const D ri = splat(p.radius[i]);
+    const __m128i row_i = _mm_set1_epi32(static_cast<int>(i));
+    for (std::uint32_t k = begin; k < end; k += kLanes) {
+      const std::uint32_t valid = end - k < kLanes ? end - k : kLanes;
+      std::uint32_t j[kLanes];
+      for (std::uint32_t q = 0; q < kLanes; ++q) j[q] = partner[q < valid ? k + q : k];
+      const V3 xj = load3(
+          std::array<const double*, kLanes>{p.position[j[0]].data(), p.position[j[1]].data(),
+                                            p.position[j[2]].data(), p.position[j[3]].data()});
+      const D rsum = ri + _mm256_set_pd(radius[j[3]], radius[j[2]], radius[j[1]], radius[j[0]]);
+      const D dist2 = squared_norm(xi - xj);
+      // !(dist2 >= rsum^2), true on NaN as in the scalar test.
+      const int lane_mask = (1 << valid) - 1;
+      const int touch =
+          _mm256_movemask_pd(_mm256_cmp_pd(dist2, rsum * rsum, _CMP_NGE_UQ)) & lane_mask;
+      const __m128i picked =
+          _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)),
+                        _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.lanes[touch])));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&slot[m]), picked);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&row[m]), row_i);
+      m += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(touch)));
+      // Pairs that touched at the last step and no longer do (rare, so this branch predicts).
+      const D was = _mm256_maskload_pd(
+          overlap + k, _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.valid[valid])));
+      const int separated =
+          _mm256_movemask_pd(_mm256_cmp_pd(was, zero(), _CMP_NEQ_UQ)) & ~touch & lane_mask;
+      if (separated != 0) {
+        for (std::uint32_t q = 0; q < valid; ++q) {
+          if (separated >> q & 1) clear(k + q);
+        }
+      }
+      if (m >= batch.kChunk) batch.flush();
+    }
+  }
+  batch.flush();
+}
+
 // Not inlined into the (default-target) caller: this is where the AVX code lives.
 template <class ParamsOf, class Clear>
 [[gnu::noinline]] void linear_rows(EngineState& s, std::size_t lo, std::size_t hi,
                                    const ParamsOf& params, const Clear& clear) {
-  touching_in_groups<kLanes>(
-      s, lo, hi, [&](const std::uint32_t* r, const std::uint32_t* k) { linear_lanes(s, r, k, params); },
+  touching_in_groups4(
+      s, lo, hi,
+      [&](const std::uint32_t* r, const std::uint32_t* k) { linear_lanes(s, r, k, params); },
       clear);
 }
 
