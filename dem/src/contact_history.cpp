@@ -10,7 +10,6 @@ void ContactSlots::resize(std::size_t pairs, std::size_t wall_pairs) {
   const auto k = static_cast<std::size_t>(stride);
   history.assign(pairs * k, 0.0);
   force.assign(pairs, Vec3::Zero());
-  torque_i.assign(pairs, Vec3::Zero());
   torque_j.assign(pairs, Vec3::Zero());
   overlap.assign(pairs, 0.0);
   wall_history.assign(wall_pairs * k, 0.0);

@@ -98,7 +98,7 @@ class ContactLoop {
     }
     auto row_work = [&](std::size_t i) { return l.row_work[i]; };
     auto gather_work = [&](std::size_t i) {
-      return std::size_t{l.pair_begin[i]} + l.rev_begin[i] + l.wall_begin[i] + i;
+      return std::size_t{l.rev_begin[i]} + l.wall_begin[i] + i;
     };
     parallel_two_loops_weighted(
         s.threads, n, row_work, [&](std::size_t lo, std::size_t hi) { pair_rows(s, lo, hi); },
@@ -161,7 +161,14 @@ class ContactLoop {
     ContactSlots& c = s.slots;
     const std::uint32_t begin = l.pair_begin[i];
     const std::uint32_t end = l.pair_begin[i + 1];
-    if (begin == end) return;
+    // The row's side of the gather, summed here in slot order as the gather would.
+    Vec3 force = s.gravity / p.inv_mass[i];
+    Vec3 torque = Vec3::Zero();
+    if (begin == end) {
+      p.force[i] = force;
+      p.torque[i] = torque;
+      return;
+    }
     const Vec3 xi = p.position[i];
     const double ri = p.radius[i];
     const Vec3* const x = p.position.data();
@@ -199,14 +206,17 @@ class ContactLoop {
         g.rolling_inertia_eff = 1.0 / (1.0 / rolling_inertia(p, i) + 1.0 / rolling_inertia(p, j));
       }
       g.dt = s.dt;
-      const ContactForce f = M::evaluate(params(static_cast<std::size_t>(p.material[i]),
-                                                static_cast<std::size_t>(p.material[j])),
-                                         g, &c.history[k * kStride]);
+      const ContactForce f = M::evaluate(
+          params(static_cast<std::size_t>(p.material[i]), static_cast<std::size_t>(p.material[j])),
+          g, &c.history[k * kStride]);
       c.force[k] = f.force;
-      c.torque_i[k] = arm_i.cross(f.force) + f.torque;
       c.torque_j[k] = -arm_j.cross(f.force) - f.torque;
       overlap[k] = g.overlap;
+      force += f.force;
+      torque += arm_i.cross(f.force) + f.torque;
     }
+    p.force[i] = force;
+    p.torque[i] = torque;
   }
 
 #if SILOSENSE_PAIR_SIMD
@@ -216,7 +226,8 @@ class ContactLoop {
   void pair_rows_vector(EngineState& s, std::size_t lo, std::size_t hi) const {
     const ParticleStore& p = s.particles;
     auto params_of = [&](std::size_t i, std::size_t j) -> const Params& {
-      return params(static_cast<std::size_t>(p.material[i]), static_cast<std::size_t>(p.material[j]));
+      return params(static_cast<std::size_t>(p.material[i]),
+                    static_cast<std::size_t>(p.material[j]));
     };
     auto clear = [&](std::uint32_t k) { clear_pair(s.slots, k); };
     if (lanes_ == 4) {
@@ -230,18 +241,14 @@ class ContactLoop {
   void pair_rows_vector(EngineState&, std::size_t, std::size_t) const {}
 #endif
 
-  // Pass 2 for particle i: gravity, its row slots, the slots where it is the partner, its walls,
-  // always in this order.
+  // Pass 2 for particle i: gravity and its row contacts (summed by pass 1), then the slots where
+  // it is the partner, then its walls, always in this order.
   [[gnu::flatten]] void gather(EngineState& s, std::size_t i) const {
     ParticleStore& p = s.particles;
     const NeighborLists& l = s.lists;
     const ContactSlots& c = s.slots;
-    Vec3 force = s.gravity / p.inv_mass[i];
-    Vec3 torque = Vec3::Zero();
-    for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
-      force += c.force[k];
-      torque += c.torque_i[k];
-    }
+    Vec3 force = p.force[i];
+    Vec3 torque = p.torque[i];
     for (std::uint32_t r = l.rev_begin[i]; r < l.rev_begin[i + 1]; ++r) {
       const std::uint32_t k = l.rev_slot[r];
       force -= c.force[k];
@@ -256,13 +263,13 @@ class ContactLoop {
 
   static void clear_pair(ContactSlots& c, std::size_t k) {
     c.force[k].setZero();
-    c.torque_i[k].setZero();
     c.torque_j[k].setZero();
     c.overlap[k] = 0.0;
     for (int q = 0; q < kStride; ++q) c.history[k * kStride + static_cast<std::size_t>(q)] = 0.0;
   }
 
-  void wall_contact(EngineState& s, std::size_t i, std::uint32_t w, Vec3& force, Vec3& torque) const {
+  void wall_contact(EngineState& s, std::size_t i, std::uint32_t w, Vec3& force,
+                    Vec3& torque) const {
     const ParticleStore& p = s.particles;
     ContactSlots& c = s.slots;
     const std::uint32_t wall = s.lists.wall_index[w];
@@ -290,9 +297,9 @@ class ContactLoop {
     g.rolling_inertia_eff = 0.0;
     if constexpr (M::kUsesRollingInertia) g.rolling_inertia_eff = rolling_inertia(p, i);
     g.dt = s.dt;
-    const ContactForce f = M::evaluate(
-        params(static_cast<std::size_t>(p.material[i]), static_cast<std::size_t>(s.wall_material[wall])),
-        g, h);
+    const ContactForce f = M::evaluate(params(static_cast<std::size_t>(p.material[i]),
+                                              static_cast<std::size_t>(s.wall_material[wall])),
+                                       g, h);
     c.wall_force[w] = f.force;
     c.wall_overlap[w] = g.overlap;
     force += f.force;

@@ -135,7 +135,6 @@ void Engine::save_state(io::Checkpoint& out, const std::string& prefix) const {
   out.put_int(key("slot_stride"), c.stride);
   out.put(key("slot_history"), c.history);
   out.put(key("slot_force"), flat(c.force));
-  out.put(key("slot_torque_i"), flat(c.torque_i));
   out.put(key("slot_torque_j"), flat(c.torque_j));
   out.put(key("slot_overlap"), c.overlap);
   out.put(key("slot_wall_history"), c.wall_history);
@@ -235,7 +234,6 @@ Engine Engine::restore(SystemSpec spec, const io::Checkpoint& in, const std::str
   const auto stride = static_cast<std::size_t>(c.stride);
   c.history = r.reals("slot_history", pairs * stride);
   c.force = r.vec3s("slot_force", pairs);
-  c.torque_i = r.vec3s("slot_torque_i", pairs);
   c.torque_j = r.vec3s("slot_torque_j", pairs);
   c.overlap = r.reals("slot_overlap", pairs);
   c.wall_history = r.reals("slot_wall_history", walls * stride);

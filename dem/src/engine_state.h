@@ -14,12 +14,13 @@
 namespace silosense::dem {
 
 // Per-contact storage, one slot per list entry. Each contact writes only its own slot; the
-// particle gather reads them in list order.
+// particle gather reads the partner side of them in reverse-list order.
 struct ContactSlots {
   int stride = 0;  // history doubles per contact (the model's kHistorySize)
   std::vector<double> history;
-  std::vector<Vec3> force;     // on the row particle i
-  std::vector<Vec3> torque_i;  // total torque on i (lever arm and couple)
+  // On the row particle i, and the torque on partner j (lever arm and couple). Pass 1 sums the
+  // row side into the particles' force and torque itself, so i's torque is not kept.
+  std::vector<Vec3> force;
   std::vector<Vec3> torque_j;
   std::vector<double> overlap;  // 0 when not touching
   std::vector<double> wall_history;

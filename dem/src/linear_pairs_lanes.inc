@@ -3,6 +3,7 @@
 //   D, kLanes                       the vector type and its number of doubles
 //   make(const double (&)[kLanes])  a vector from per-lane values
 //   splat, neg, sqrt, select(mask, a, b), less, greater, equal, zero
+//   store_all(v, out): the lanes to out[0..kLanes)
 //   store1(v, ptrs), and after this file load3(ptrs) / store3(v, ptrs): 1 (or 3) consecutive
 //   doubles at each lane's pointer
 // Every lane does LinearPfc::evaluate's IEEE operations in Eigen's order, so each lane's bits
@@ -41,11 +42,13 @@ inline D per_lane(F&& f) {
 }
 
 // The touching contacts in slots k[0..kLanes), of rows row[0..kLanes) (a pair may repeat to
-// fill the lanes: its lanes then write the same bits). `params(i, j)` gives the pair's
-// LinearPfc::Params, whose ks must be > 0 (the caller keeps this kernel to such models).
+// fill the lanes: its lanes then write the same bits, and only the first `count` lanes are
+// added to their row's force and torque). `params(i, j)` gives the pair's LinearPfc::Params,
+// whose ks must be > 0 (the caller keeps this kernel to such models).
 template <class ParamsOf>
 [[gnu::always_inline]] inline void linear_lanes(EngineState& s, const std::uint32_t* row,
-                                                const std::uint32_t* k, const ParamsOf& params) {
+                                                const std::uint32_t* k, std::uint32_t count,
+                                                const ParamsOf& params) {
   ParticleStore& p = s.particles;
   ContactSlots& c = s.slots;
   std::size_t i[kLanes], j[kLanes];
@@ -125,7 +128,19 @@ template <class ParamsOf>
     return out;
   };
   store3(force, vec_ptrs(c.force));
-  store3(cross(arm_i, force) + zero3, vec_ptrs(c.torque_i));
   store3(neg(cross(arm_j, force)) - zero3, vec_ptrs(c.torque_j));
   store1(overlap, slot_ptrs(c.overlap.data(), 1));
+  // The row's side of the gather, lane after lane: the slots' order within each row.
+  const V3 torque_i = cross(arm_i, force) + zero3;
+  double f[3][kLanes], t[3][kLanes];
+  store_all(force.x, f[0]);
+  store_all(force.y, f[1]);
+  store_all(force.z, f[2]);
+  store_all(torque_i.x, t[0]);
+  store_all(torque_i.y, t[1]);
+  store_all(torque_i.z, t[2]);
+  for (std::uint32_t l = 0; l < count; ++l) {
+    p.force[i[l]] += Vec3(f[0][l], f[1][l], f[2][l]);
+    p.torque[i[l]] += Vec3(t[0][l], t[1][l], t[2][l]);
+  }
 }

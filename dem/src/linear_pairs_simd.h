@@ -21,7 +21,7 @@ namespace silosense::dem {
 
 // Touching pairs collected for the lanes: (row, slot) appended at m, handed over kLanes at a
 // time when kChunk are pending (room is left for a 4-wide append past kChunk), the last group
-// padded with its last pair.
+// padded with its last pair and handed over with its count of real pairs.
 template <int kLanes, class Lanes>
 struct LaneBatch {
   static constexpr std::uint32_t kChunk = 64;
@@ -39,15 +39,25 @@ struct LaneBatch {
       row[q] = row[m - 1];
       slot[q] = slot[m - 1];
     }
-    for (std::uint32_t q = 0; q < m; q += kLanes) lanes(&row[q], &slot[q]);
+    for (std::uint32_t q = 0; q < m; q += kLanes) {
+      lanes(&row[q], &slot[q], m - q < kLanes ? m - q : std::uint32_t{kLanes});
+    }
     m = 0;
   }
 };
 
+// Pass 1 starts each row's side of the gather (gravity, to which the lanes add the row's
+// contacts in slot order).
+[[gnu::always_inline]] inline void start_row_sum(EngineState& s, std::size_t i) {
+  ParticleStore& p = s.particles;
+  p.force[i] = s.gravity / p.inv_mass[i];
+  p.torque[i] = Vec3::Zero();
+}
+
 // The touching pairs of rows [lo, hi), collected without a branch (whether a listed pair
-// touches is a coin toss the predictor loses) and handed to `lanes(rows, slots)` kLanes at a
-// time across row ends, the last group padded with its last pair; separated pairs are handed to
-// `clear(k)` (rare, so that branch predicts well).
+// touches is a coin toss the predictor loses) and handed to `lanes(rows, slots, count)` kLanes
+// at a time across row ends, the last group padded with its last pair; separated pairs are
+// handed to `clear(k)` (rare, so that branch predicts well).
 template <int kLanes, class Lanes, class Clear>
 [[gnu::always_inline]] inline void touching_in_groups(EngineState& s, std::size_t lo,
                                                       std::size_t hi, const Lanes& lanes,
@@ -57,6 +67,7 @@ template <int kLanes, class Lanes, class Clear>
   LaneBatch<kLanes, Lanes> batch{lanes};
   auto& [row, slot, m] = batch.pending;
   for (std::size_t i = lo; i < hi; ++i) {
+    start_row_sum(s, i);
     const Vec3 xi = p.position[i];
     const double ri = p.radius[i];
     for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
@@ -88,6 +99,7 @@ inline D less(D a, D b) { return _mm_cmplt_pd(a, b); }
 inline D greater(D a, D b) { return _mm_cmpgt_pd(a, b); }
 inline D equal(D a, D b) { return _mm_cmpeq_pd(a, b); }
 inline D zero() { return _mm_setzero_pd(); }
+inline void store_all(D v, double* out) { _mm_storeu_pd(out, v); }
 template <class P>
 inline void store1(D v, const P& ptr) {
   _mm_storel_pd(ptr[0], v);
@@ -116,7 +128,9 @@ inline void linear_rows(EngineState& s, std::size_t lo, std::size_t hi, const Pa
                         const Clear& clear) {
   touching_in_groups<kLanes>(
       s, lo, hi,
-      [&](const std::uint32_t* r, const std::uint32_t* k) { linear_lanes(s, r, k, params); },
+      [&](const std::uint32_t* r, const std::uint32_t* k, std::uint32_t count) {
+        linear_lanes(s, r, k, count, params);
+      },
       clear);
 }
 
@@ -137,6 +151,7 @@ inline D less(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }  // as ucomi
 inline D greater(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
 inline D equal(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
 inline D zero() { return _mm256_setzero_pd(); }
+inline void store_all(D v, double* out) { _mm256_storeu_pd(out, v); }
 template <class P>
 inline void store1(D v, const P& ptr) {
   const __m128d lo = _mm256_castpd256_pd128(v), hi = _mm256_extractf128_pd(v, 1);
@@ -203,6 +218,7 @@ template <class Lanes, class Clear>
   LaneBatch<kLanes, Lanes> batch{lanes};
   auto& [row, slot, m] = batch.pending;
   for (std::size_t i = lo; i < hi; ++i) {
+    start_row_sum(s, i);
     const std::uint32_t begin = l.pair_begin[i];
     const std::uint32_t end = l.pair_begin[i + 1];
     if (begin == end) continue;
@@ -250,7 +266,9 @@ template <class ParamsOf, class Clear>
                                    const ParamsOf& params, const Clear& clear) {
   touching_in_groups4(
       s, lo, hi,
-      [&](const std::uint32_t* r, const std::uint32_t* k) { linear_lanes(s, r, k, params); },
+      [&](const std::uint32_t* r, const std::uint32_t* k, std::uint32_t count) {
+        linear_lanes(s, r, k, count, params);
+      },
       clear);
 }
 
