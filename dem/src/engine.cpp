@@ -296,7 +296,7 @@ Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
   s.domain_max = s.run.domain_max.value_or(hi + Vec3::Constant(pad));
 
   build_neighbor_lists(p, s.walls, s.wall_active, s.skin, s.threads, s.lists);
-  restore_history({}, s);
+  restore_history({}, {}, s);
   impl_->compute_forces();
 
   const EnergyBudget e = energy();
@@ -313,20 +313,32 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 void Engine::Impl::rebuild(const std::vector<char>* erase) {
   const HistoryArchive archive = save_history(s);
   ParticleStore& p = s.particles;
+  // Where each particle was when the archive was saved, through the removal and the re-sort.
+  std::vector<std::uint32_t> old_of_new(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    old_of_new[i] = i < archive.rows ? static_cast<std::uint32_t>(i) : HistoryArchive::kNone;
+  }
   if (erase) {
+    std::size_t kept = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if ((*erase)[i]) s.removed_mass += p.mass(i);
+      else old_of_new[kept++] = old_of_new[i];
     }
+    old_of_new.resize(kept);
     p.erase_flagged(*erase);
   }
   const int every = s.run.resort_every_rebuilds;
   if (every > 0 && s.rebuilds % static_cast<std::size_t>(every) == 0 && p.size() > 0) {
     double r_max = 0.0;
     for (double r : p.radius) r_max = std::max(r_max, r);
-    p.permute(cell_order(p, 2.0 * r_max + s.skin));
+    const std::vector<std::uint32_t> order = cell_order(p, 2.0 * r_max + s.skin);
+    p.permute(order);
+    std::vector<std::uint32_t> moved(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) moved[i] = old_of_new[order[i]];
+    old_of_new.swap(moved);
   }
   build_neighbor_lists(p, s.walls, s.wall_active, s.skin, s.threads, s.lists);
-  restore_history(archive, s);
+  restore_history(archive, old_of_new, s);
   ++s.rebuilds;
 }
 

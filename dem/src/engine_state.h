@@ -30,17 +30,17 @@ struct ContactSlots {
   void resize(std::size_t pairs, std::size_t wall_pairs);
 };
 
-// Contact history keyed by particle ids (and wall index), so that it survives list rebuilds,
-// re-sorting and particle removal. Stored as seen from the lower id.
+// The touching contacts' history as the lists held it before a rebuild, by row (the particle
+// index then): a rebuild maps each new pair back to its old indices and looks the pair up in
+// its old row, so the history survives new lists, re-sorting and particle removal.
 struct HistoryArchive {
-  struct Key {
-    std::int64_t a;
-    std::int64_t b;  // partner id, or wall index for wall contacts
-    auto operator<=>(const Key&) const = default;
-  };
-  std::vector<Key> pair_keys;
-  std::vector<double> pair_values;  // stride doubles per key, plus the overlap
-  std::vector<Key> wall_keys;
+  static constexpr std::uint32_t kNone = 0xffffffffu;  // a particle with no old index
+  std::size_t rows = 0;
+  std::vector<std::uint32_t> pair_begin;    // rows + 1
+  std::vector<std::uint32_t> pair_partner;  // old index of the partner
+  std::vector<double> pair_values;          // stride doubles per contact, then the overlap
+  std::vector<std::uint32_t> wall_begin;    // rows + 1
+  std::vector<std::uint32_t> wall_index;
   std::vector<double> wall_values;
 };
 
@@ -72,6 +72,9 @@ struct EngineState {
 
 HistoryArchive save_history(const EngineState& s);
 // Resizes the slots to the current lists and refills the history of contacts that still exist.
-void restore_history(const HistoryArchive& archive, EngineState& s);
+// old_of_new[i] is the index particle i had when the archive was saved (HistoryArchive::kNone:
+// none, as for particles added since).
+void restore_history(const HistoryArchive& archive, const std::vector<std::uint32_t>& old_of_new,
+                     EngineState& s);
 
 }  // namespace silosense::dem

@@ -1,6 +1,6 @@
 // Engine API: input validation, time-step guard, history across rebuilds, walls, removal.
-#include <gmock/gmock.h>
 #include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "dem_test_util.h"
@@ -9,9 +9,9 @@
 namespace silosense::dem {
 namespace {
 
+using ::testing::HasSubstr;
 using testing::linear_material;
 using testing::sphere;
-using ::testing::HasSubstr;
 
 std::string input_error_text(const SystemSpec& spec) {
   try {
@@ -39,9 +39,10 @@ TEST(EngineInput, TimeStepAboveStableIsAnInputErrorNamingBoth) {
   // b = 0.3: sqrt(m / k) (sqrt(1 + 4 b^2) - 2 b), the stable step of the integrator with its
   // predicted-velocity dashpots (docs/dem_engine.md, "From a scenario to a run").
   const double b = 0.3;
-  EXPECT_NEAR(stable,
-              std::sqrt(testing::sphere_mass(0.01, 2500.0) / 5e4) * (std::sqrt(1 + 4 * b * b) - 2 * b),
-              1e-12);
+  EXPECT_NEAR(
+      stable,
+      std::sqrt(testing::sphere_mass(0.01, 2500.0) / 5e4) * (std::sqrt(1 + 4 * b * b) - 2 * b),
+      1e-12);
   const std::string text = input_error_text(spec);
   EXPECT_THAT(text, HasSubstr("run.time_step_s = 0.001 s"));
   EXPECT_THAT(text, HasSubstr(fmt::format("{:.6g} s", stable)));
@@ -73,18 +74,21 @@ TEST(EngineInput, UnknownModelListsTheRegisteredOnes) {
 
 TEST(EngineInput, RejectsNonConvexPolygon) {
   SystemSpec spec = one_sphere_on_floor();
-  spec.walls.push_back({"bad", PolygonWall{{{0, 0, 0}, {1, 0, 0}, {0.2, 0.2, 0}, {0, 1, 0}}}, "m", {}});
+  spec.walls.push_back(
+      {"bad", PolygonWall{{{0, 0, 0}, {1, 0, 0}, {0.2, 0.2, 0}, {0, 1, 0}}}, "m", {}});
   EXPECT_THAT(input_error_text(spec), HasSubstr("not convex"));
 }
 
 // A sphere sliding with a loaded shear spring gives the same trajectory whether the neighbour
-// lists are rebuilt every few steps (tiny skin, re-sort every rebuild) or never (large skin):
-// the history is carried over by particle ids.
+// lists are rebuilt every few steps (tiny skin, re-sort every rebuild, a particle stored before
+// the others removed half way) or never (large skin): the history is carried over through the
+// particles' moves in storage.
 TEST(ContactHistory, SurvivesRebuildsAndResorting) {
   auto run = [](double skin_ratio, int resort) {
     SystemSpec spec;
     spec.materials = {linear_material("m", 1e5, 0.1, 0.8)};
-    spec.particles = {sphere({0, 0, 0.0099}, {0.05, 0, 0}, 0.01, "m"),
+    spec.particles = {sphere({0.3, 0.3, 0.5}, {0, 0, 0}, 0.01, "m"),  // falls, touches nothing
+                      sphere({0, 0, 0.0099}, {0.05, 0, 0}, 0.01, "m"),
                       sphere({0.0, 0.0, 0.0298}, {0.02, 0.01, 0}, 0.01, "m"),
                       sphere({0.5, 0, 0.0099}, {-0.05, 0, 0}, 0.01, "m")};
     spec.walls = {testing::plane({0, 0, 0}, {0, 0, 1}, "m")};
@@ -92,15 +96,23 @@ TEST(ContactHistory, SurvivesRebuildsAndResorting) {
     spec.run.resort_every_rebuilds = resort;
     spec.run.time_step_s = 2e-5;
     Engine e(spec);
-    for (int k = 0; k < 20000; ++k) e.step();
+    for (int k = 0; k < 20000; ++k) {
+      e.step();
+      if (k == 10000 && resort > 0) {
+        EXPECT_EQ(e.remove_particles_if(
+                      [](const ParticleStore& p, std::size_t i) { return p.id[i] == 0; }),
+                  1u);
+      }
+    }
     return std::make_pair(e.frame(), e.neighbor_rebuilds());
   };
   const auto [often, rebuilds_often] = run(0.002, 1);
   const auto [never, rebuilds_never] = run(200.0, 0);
   EXPECT_GT(rebuilds_often, 100u);
   EXPECT_EQ(rebuilds_never, 0u);
-  ASSERT_EQ(often.size(), never.size());
+  ASSERT_EQ(often.size() + 1, never.size());
   for (std::size_t k = 0; k < never.size(); ++k) {
+    if (never.id[k] == 0) continue;  // removed from the other run
     // Frames list particles in storage order; match them by id.
     std::size_t m = 0;
     while (often.id[m] != never.id[k]) ++m;
@@ -137,7 +149,10 @@ TEST(Walls, PolygonAndCylinderHoldASphere) {
   SystemSpec spec;
   spec.materials = {linear_material("m", 1e5, 0.5, 0.5)};
   spec.particles = {sphere({0.05, 0, 0.012}, {0.5, 0, 0}, 0.01, "m")};
-  spec.walls = {{"floor", PolygonWall{{{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}}}, "m", {}},
+  spec.walls = {{"floor",
+                 PolygonWall{{{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}}},
+                 "m",
+                 {}},
                 {"shell", CylinderWall{0, 0, 0.08, -0.1, 0.1}, "m", {}}};
   spec.run.local_damping = 0.7;
   Engine e(spec);
@@ -151,7 +166,8 @@ TEST(Walls, PolygonAndCylinderHoldASphere) {
 TEST(Particles, RemovalBelowAFloorKeepsTheRestAndCountsMass) {
   SystemSpec spec;
   spec.materials = {linear_material("m", 1e5, 0.3)};
-  for (int k = 0; k < 5; ++k) spec.particles.push_back(sphere({0.03 * k, 0, -0.02 * k}, {0, 0, 0}, 0.01, "m"));
+  for (int k = 0; k < 5; ++k)
+    spec.particles.push_back(sphere({0.03 * k, 0, -0.02 * k}, {0, 0, 0}, 0.01, "m"));
   Engine e(spec);
   EXPECT_EQ(e.remove_particles_below(-0.03), 3u);
   EXPECT_EQ(e.particle_count(), 2u);
@@ -202,7 +218,8 @@ TEST(Guards, EscapeNamesTheDomainSetting) {
 TEST(Guards, EnergyGrowthNamesItsSetting) {
   SystemSpec spec;
   spec.materials = {linear_material("m", 1e5, 0.0)};
-  spec.particles = {sphere({-0.0105, 0, 0}, {1, 0, 0}, 0.01, "m"), sphere({0.0105, 0, 0}, {-1, 0, 0}, 0.01, "m")};
+  spec.particles = {sphere({-0.0105, 0, 0}, {1, 0, 0}, 0.01, "m"),
+                    sphere({0.0105, 0, 0}, {-1, 0, 0}, 0.01, "m")};
   spec.run.gravity = Vec3::Zero();
   spec.run.time_step_safety = 0.5;
   spec.run.energy_growth_limit = 1e-12;
