@@ -147,7 +147,10 @@ void build_neighbor_lists(const ParticleStore& p, const std::vector<PreparedWall
       for (long y = std::max(cy - 1, 0L); y <= std::min(cy + 1, g.dims[1] - 1); ++y) {
         for (long x = std::max(cx - 1, 0L); x <= std::min(cx + 1, g.dims[0] - 1); ++x) {
           const auto cell = static_cast<std::size_t>(g.index(x, y, z));
-          for (std::uint32_t k = g.cell_start[cell]; k < g.cell_start[cell + 1]; ++k) {
+          const std::uint32_t first = g.cell_start[cell], last = g.cell_start[cell + 1];
+          // A cell lists its members in ascending order: skip it if all come before i.
+          if (first == last || g.members[last - 1] <= i) continue;
+          for (std::uint32_t k = first; k < last; ++k) {
             const std::uint32_t j = g.members[k];
             if (j <= i) continue;
             const double cut = p.radius[i] + p.radius[j] + skin;
