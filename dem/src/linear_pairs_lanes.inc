@@ -89,11 +89,27 @@ template <class ParamsOf>
                     per_lane([&](int l) { return p.inv_mass[j[l]]; }));
   const D root_mass = sqrt(mass_eff);
 
+  // The pairs' parameters: one load each when the lanes share them (one grain material).
+  bool shared = true;
+  for (int l = 1; l < kLanes; ++l) shared &= pr[l] == pr[0];
+  D kn, ks, dashpot_normal, dashpot_shear, friction;
+  if (shared) {
+    kn = splat(pr[0]->kn);
+    ks = splat(pr[0]->ks);
+    dashpot_normal = splat(pr[0]->dashpot_normal);
+    dashpot_shear = splat(pr[0]->dashpot_shear);
+    friction = splat(pr[0]->friction);
+  } else {
+    kn = per_lane([&](int l) { return pr[l]->kn; });
+    ks = per_lane([&](int l) { return pr[l]->ks; });
+    dashpot_normal = per_lane([&](int l) { return pr[l]->dashpot_normal; });
+    dashpot_shear = per_lane([&](int l) { return pr[l]->dashpot_shear; });
+    friction = per_lane([&](int l) { return pr[l]->friction; });
+  }
+
   // LinearPfc::evaluate, lane by lane.
-  const D kn = per_lane([&](int l) { return pr[l]->kn; });
-  const D ks = per_lane([&](int l) { return pr[l]->ks; });
   const D vn = dot(rel_velocity, n);
-  D fn = kn * overlap - per_lane([&](int l) { return pr[l]->dashpot_normal; }) * root_mass * vn;
+  D fn = kn * overlap - dashpot_normal * root_mass * vn;
   const D fn_floor = select(less(fn, zero()), zero(), fn);  // std::max(fn, 0.0)
   if (!pr[0]->normal_tension) fn = fn_floor;  // a model option, the same for every pair
 
@@ -110,12 +126,12 @@ template <class ParamsOf>
   }
   xi = xi + vt * splat(s.dt);
   V3 fs = neg(ks) * xi;
-  const D limit = per_lane([&](int l) { return pr[l]->friction; }) * fn_floor;
+  const D limit = friction * fn_floor;
   const D fs2 = squared_norm(fs);
   const D sliding = greater(fs2, limit * limit);
   const V3 fs_slide = fs * (limit / sqrt(fs2));
   const V3 xi_slide = neg(fs_slide) / ks;
-  const V3 fs_stick = fs - per_lane([&](int l) { return pr[l]->dashpot_shear; }) * root_mass * vt;
+  const V3 fs_stick = fs - dashpot_shear * root_mass * vt;
   fs = select(sliding, fs_slide, fs_stick);
   xi = select(sliding, xi_slide, xi);
   const V3 force = fn * n + fs;
