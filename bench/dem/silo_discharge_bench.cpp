@@ -9,8 +9,8 @@
 //       step for the discharge system).
 //   silo_discharge_bench discharge SCENARIO.toml DIR STEPS THREADS [DT]
 //       opens the gates of the settled bed and runs STEPS steps, removing grains that fall
-//       4 r_max below the floor every kRemoveEvery steps (as LIGGGHTS loses them through the
-//       bottom of its box); prints one "result" line the script parses.
+//       4 r_max below the floor at every list rebuild (as LIGGGHTS loses them through the
+//       bottom of its box when it re-neighbours); prints one "result" line the script parses.
 //
 // Both codes start from the same positions and velocities, with zero spin and no contact
 // history (a LIGGGHTS data file carries no history either).
@@ -23,8 +23,8 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <numbers>
 #include <sstream>
@@ -41,8 +41,6 @@ using namespace silosense;
 using namespace silosense::dem;
 
 namespace {
-
-constexpr int kRemoveEvery = 100;  // steps between removals of discharged grains
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -109,7 +107,8 @@ void write_floor_stl(const std::string& path, double L, double z,
   out << "solid floor\n";
   auto tri = [&](std::array<double, 2> a, std::array<double, 2> b, std::array<double, 2> c) {
     out << "facet normal 0 0 1\nouter loop\n";
-    for (const auto& v : {a, b, c}) out << fmt::format("vertex {:.9g} {:.9g} {:.9g}\n", v[0], v[1], z);
+    for (const auto& v : {a, b, c})
+      out << fmt::format("vertex {:.9g} {:.9g} {:.9g}\n", v[0], v[1], z);
     out << "endloop\nendfacet\n";
   };
   // Each hole edge (a, b) is joined to the outer corners whose sectors lie between a and b: a fan
@@ -214,7 +213,9 @@ void export_liggghts(const SiloScenario& s, const io::Frame& bed, const Engine& 
     for (int a = 1; a <= wall_type; ++a)
       for (int b = 1; b <= wall_type; ++b) {
         const bool wa = a == wall_type, wb = b == wall_type;
-        const double v = wa && wb ? wall_wall : wa || wb ? f(-1, std::min(a, b) - 1) : f(a - 1, b - 1);
+        const double v = wa && wb   ? wall_wall
+                         : wa || wb ? f(-1, std::min(a, b) - 1)
+                                    : f(a - 1, b - 1);
         out += fmt::format(" {:.9g}", v);
       }
     return out;
@@ -222,8 +223,8 @@ void export_liggghts(const SiloScenario& s, const io::Frame& bed, const Engine& 
 
   {
     std::ofstream out(dir + "/data.silo");
-    out << fmt::format("LIGGGHTS data file: settled bed of {} (exported by silo_discharge_bench)\n\n",
-                       s.name);
+    out << fmt::format(
+        "LIGGGHTS data file: settled bed of {} (exported by silo_discharge_bench)\n\n", s.name);
     out << fmt::format("{} atoms\n{} atom types\n\n", bed.size(), wall_type);
     out << fmt::format("{:.9g} {:.9g} xlo xhi\n{:.9g} {:.9g} ylo yhi\n{:.9g} {:.9g} zlo zhi\n\n",
                        -R - margin, R + margin, -R - margin, R + margin, exit_z(s), top_z(s));
@@ -291,12 +292,12 @@ next            k
 jump            SELF again
 print           "MASS_END ${{m}}"
 )",
-                     fmt::arg("name", s.name), fmt::arg("skin", skin),
-                     fmt::arg("nt", wall_type), fmt::arg("kn", matrix(constant(kn_pp, kn_pw), kn_pw)),
+                     fmt::arg("name", s.name), fmt::arg("skin", skin), fmt::arg("nt", wall_type),
+                     fmt::arg("kn", matrix(constant(kn_pp, kn_pw), kn_pw)),
                      fmt::arg("kt", matrix(constant(ks_pp, ks_pw), ks_pw)),
                      fmt::arg("gn", matrix(gn, 0.0)), fmt::arg("gt", matrix(gt, 0.0)),
-                     fmt::arg("mu", matrix(constant(mu_pp, mu_pw), mu_pw)), fmt::arg("dt", e.time_step_s()),
-                     fmt::arg("R", R));
+                     fmt::arg("mu", matrix(constant(mu_pp, mu_pw), mu_pw)),
+                     fmt::arg("dt", e.time_step_s()), fmt::arg("R", R));
 }
 
 int export_only(const SiloScenario& s, const std::string& dir, double dt) {
@@ -324,11 +325,12 @@ int settle(const SiloScenario& scenario, const std::string& dir, int threads) {
     io::SnapshotWriter writer(dir + "/settled.h5", silo_run_info(s));
     summary = run_silo(s, writer, options);
   }
-  std::printf("settled: %zu grains, %.4g kg, settle %.3g s (%s), bed top %.3g m, porosity %.3f, "
-              "%.0f s wall\n",
-              summary.particles_generated, summary.initial_mass_kg, summary.settle_time_s,
-              summary.settled ? "criterion met" : "time limit", summary.bed_height_m,
-              summary.bed_porosity, summary.wall_time_s);
+  std::printf(
+      "settled: %zu grains, %.4g kg, settle %.3g s (%s), bed top %.3g m, porosity %.3f, "
+      "%.0f s wall\n",
+      summary.particles_generated, summary.initial_mass_kg, summary.settle_time_s,
+      summary.settled ? "criterion met" : "time limit", summary.bed_height_m, summary.bed_porosity,
+      summary.wall_time_s);
   return export_only(s, dir, 0.0);
 }
 
@@ -338,7 +340,8 @@ std::uint64_t state_hash(const Engine& e) {
   const io::Frame f = e.frame();
   std::vector<std::size_t> order(f.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f.id[a] < f.id[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return f.id[a] < f.id[b]; });
   std::uint64_t h = 1469598103934665603ULL;
   auto mix = [&](double x) {
     std::uint64_t bits = 0;
@@ -360,19 +363,21 @@ int discharge(const SiloScenario& s, const std::string& dir, long steps, int thr
   double particle_steps = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
+  e.remove_below_at_rebuilds(zx);
   for (long k = 0; k < steps; ++k) {
     particle_steps += static_cast<double>(e.particle_count());
     e.step();
-    if ((k + 1) % kRemoveEvery == 0) e.remove_particles_below(zx);
   }
   e.remove_particles_below(zx);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  std::printf("result code silosense threads %d steps %ld dt %.12g particle_steps %.6g wall_s %.4g "
-              "cpu_s %.4g rate %.6g mass_start %.9g mass_end %.9g discharged %.9g rebuilds %zu hash %016llx\n",
-              threads, steps, e.time_step_s(), particle_steps, wall, cpu, particle_steps / wall, m0,
-              e.total_mass_kg(), m0 - e.total_mass_kg(), e.neighbor_rebuilds(),
-              static_cast<unsigned long long>(state_hash(e)));
+  std::printf(
+      "result code silosense threads %d steps %ld dt %.12g particle_steps %.6g wall_s %.4g "
+      "cpu_s %.4g rate %.6g mass_start %.9g mass_end %.9g discharged %.9g rebuilds %zu hash "
+      "%016llx\n",
+      threads, steps, e.time_step_s(), particle_steps, wall, cpu, particle_steps / wall, m0,
+      e.total_mass_kg(), m0 - e.total_mass_kg(), e.neighbor_rebuilds(),
+      static_cast<unsigned long long>(state_hash(e)));
   return 0;
 }
 
@@ -397,13 +402,15 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       const double v = std::strtod(argv[k], &end);
       if (end == argv[k] || *end != '\0' || !(v >= min) || !std::isfinite(v))
-        throw io::InputError(fmt::format("{} must be a number >= {}, not \"{}\"", what, min, argv[k]));
+        throw io::InputError(
+            fmt::format("{} must be a number >= {}, not \"{}\"", what, min, argv[k]));
       return v;
     };
     if (mode == "settle") return settle(s, dir, static_cast<int>(number(4, 2, 1, "THREADS")));
     if (mode == "export") return export_only(s, dir, number(4, 0.0, 0.0, "DT (0: auto)"));
     return discharge(s, dir, static_cast<long>(number(4, 0, 1, "STEPS")),
-                     static_cast<int>(number(5, 0, 1, "THREADS")), number(6, 0.0, 0.0, "DT (0: auto)"));
+                     static_cast<int>(number(5, 0, 1, "THREADS")),
+                     number(6, 0.0, 0.0, "DT (0: auto)"));
   } catch (const io::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -318,6 +318,16 @@ void Engine::Impl::rebuild(const std::vector<char>* erase) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     old_of_new[i] = i < archive.rows ? static_cast<std::uint32_t>(i) : HistoryArchive::kNone;
   }
+  std::vector<char> leaving;
+  if (s.exit_below_z) {
+    leaving = erase ? *erase : std::vector<char>(p.size(), 0);
+    bool any = false;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.position[i].z() < *s.exit_below_z) leaving[i] = 1;
+      any |= leaving[i] != 0;
+    }
+    erase = any ? &leaving : nullptr;
+  }
   if (erase) {
     std::size_t kept = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -422,6 +432,8 @@ std::size_t Engine::remove_particles_if(
   if (count > 0) impl_->rebuild(&flags);
   return count;
 }
+
+void Engine::remove_below_at_rebuilds(std::optional<double> z_m) { impl_->s.exit_below_z = z_m; }
 
 std::size_t Engine::remove_particles_below(double z_m) {
   return remove_particles_if(

@@ -64,6 +64,7 @@ struct EngineState {
   double skin = 0.0;
   std::size_t rebuilds = 0;
   double removed_mass = 0.0;
+  std::optional<double> exit_below_z;  // particles below leave at every list rebuild
   Vec3 domain_min = Vec3::Zero();
   Vec3 domain_max = Vec3::Zero();
   double energy_start = 0.0;

@@ -123,6 +123,33 @@ TEST(ContactHistory, SurvivesRebuildsAndResorting) {
   }
 }
 
+// A grain moving down at 1 m/s leaves at the first list rebuild after it has crossed the exit
+// plane, which its own motion forces within half a skin; the one at rest stays.
+TEST(Removal, BelowAPlaneAtListRebuilds) {
+  SystemSpec spec;
+  spec.materials = {linear_material("m", 1e5, 0.3, 0.5)};
+  spec.particles = {sphere({0, 0, 0}, {0, 0, -1.0}, 0.01, "m"),
+                    sphere({0.2, 0, 0}, {0, 0, 0}, 0.01, "m")};
+  spec.run.time_step_s = 1e-5;
+  Engine e(spec);
+  e.remove_below_at_rebuilds(-0.05);
+  const double mass = e.total_mass_kg() / 2.0;
+  std::size_t steps_below = 0;
+  while (e.particle_count() == 2 && e.time_s() < 0.2) {
+    const std::size_t rebuilds = e.neighbor_rebuilds();
+    e.step();
+    if (e.particle_count() == 2) {
+      EXPECT_EQ(e.neighbor_rebuilds() > rebuilds && e.particles().position[0].z() < -0.05, false);
+    }
+    if (e.particles().position[0].z() < -0.05) ++steps_below;
+  }
+  ASSERT_EQ(e.particle_count(), 1u);
+  EXPECT_EQ(e.particles().id[0], 1);
+  EXPECT_NEAR(e.removed_mass_kg(), mass, 1e-15);
+  // Half the skin (0.3 r, the default ratio) at 1 m/s is 1.5 ms: 150 steps.
+  EXPECT_LE(steps_below, 151u);
+}
+
 TEST(Walls, RemovalAtTimeReleasesParticles) {
   SystemSpec spec = one_sphere_on_floor();
   spec.walls[0].remove_at_s = 0.05;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,8 +55,12 @@ class Engine {
   void set_threads(int threads);
 
   // Removes the particles for which `remove(store, index)` is true; returns how many.
-  std::size_t remove_particles_if(const std::function<bool(const ParticleStore&, std::size_t)>& remove);
+  std::size_t remove_particles_if(
+      const std::function<bool(const ParticleStore&, std::size_t)>& remove);
   std::size_t remove_particles_below(double z_m);
+  // From now on particles below z_m leave at every list rebuild, as LIGGGHTS loses the atoms
+  // that have left its box when it re-neighbours: no rebuild of their own. nullopt stops it.
+  void remove_below_at_rebuilds(std::optional<double> z_m);
   double removed_mass_kg() const;
   double total_mass_kg() const;
 
