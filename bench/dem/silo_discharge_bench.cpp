@@ -364,10 +364,9 @@ int discharge(const SiloScenario& s, const std::string& dir, long steps, int thr
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   e.remove_below_at_rebuilds(zx);
-  for (long k = 0; k < steps; ++k) {
-    particle_steps += static_cast<double>(e.particle_count());
-    e.step();
-  }
+  const double work_before = e.particle_steps();
+  e.advance(static_cast<double>(steps) * e.time_step_s());
+  particle_steps = e.particle_steps() - work_before;
   e.remove_particles_below(zx);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;

@@ -389,6 +389,7 @@ void Engine::step() {
   auto undamped = [](const Vec3& f, const Vec3&) { return f; };
   auto local = [alpha](const Vec3& f, const Vec3& v) { return damped(f, v, alpha); };
   const double moved = alpha == 0.0 ? kick_drift(undamped) : kick_drift(local);
+  s.particle_steps += static_cast<double>(p.size());
   ++s.step;
   s.time = static_cast<double>(s.step) * dt;
   if (advance_walls(s)) rebuild = true;

@@ -26,6 +26,7 @@ double Engine::removed_mass_kg() const { return impl_->s.removed_mass; }
 std::size_t Engine::wall_count() const { return impl_->s.walls.size(); }
 bool Engine::wall_active(std::size_t index) const { return impl_->s.wall_active.at(index) != 0; }
 std::size_t Engine::neighbor_rebuilds() const { return impl_->s.rebuilds; }
+double Engine::particle_steps() const { return impl_->s.particle_steps; }
 
 double Engine::total_mass_kg() const {
   const ParticleStore& p = impl_->s.particles;

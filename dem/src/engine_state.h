@@ -63,6 +63,7 @@ struct EngineState {
   int threads = 1;
   double skin = 0.0;
   std::size_t rebuilds = 0;
+  double particle_steps = 0.0;  // particles summed over the steps taken
   double removed_mass = 0.0;
   std::optional<double> exit_below_z;  // particles below leave at every list rebuild
   Vec3 domain_min = Vec3::Zero();

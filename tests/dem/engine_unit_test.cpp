@@ -135,8 +135,10 @@ TEST(Removal, BelowAPlaneAtListRebuilds) {
   e.remove_below_at_rebuilds(-0.05);
   const double mass = e.total_mass_kg() / 2.0;
   std::size_t steps_below = 0;
+  double particle_steps = 0.0;
   while (e.particle_count() == 2 && e.time_s() < 0.2) {
     const std::size_t rebuilds = e.neighbor_rebuilds();
+    particle_steps += static_cast<double>(e.particle_count());
     e.step();
     if (e.particle_count() == 2) {
       EXPECT_EQ(e.neighbor_rebuilds() > rebuilds && e.particles().position[0].z() < -0.05, false);
@@ -146,6 +148,7 @@ TEST(Removal, BelowAPlaneAtListRebuilds) {
   ASSERT_EQ(e.particle_count(), 1u);
   EXPECT_EQ(e.particles().id[0], 1);
   EXPECT_NEAR(e.removed_mass_kg(), mass, 1e-15);
+  EXPECT_EQ(e.particle_steps(), particle_steps);
   // Half the skin (0.3 r, the default ratio) at 1 m/s is 1.5 ms: 150 steps.
   EXPECT_LE(steps_below, 151u);
 }

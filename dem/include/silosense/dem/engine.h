@@ -103,6 +103,8 @@ class Engine {
   std::size_t bonded_pair_count() const;
   double max_overlap_ratio() const;
   std::size_t neighbor_rebuilds() const;
+  // The particle count summed over every step taken: the work a throughput figure divides.
+  double particle_steps() const;
 
   io::Frame frame() const;
   io::HistorySample history_sample() const;
