@@ -106,7 +106,8 @@ class ContactLoop {
         [&](std::size_t i) {
           gather(s, i);
           after(i);
-        });
+        },
+        pass1_shares_, gather_shares_);
   }
 
   // Elastic energy of every touching contact, summed in slot order.
@@ -309,6 +310,7 @@ class ContactLoop {
   std::size_t count_;
   std::vector<Params> params_;
   int lanes_ = 1;  // contacts per vector in pass 1 (1: the scalar loop)
+  mutable ThreadShares pass1_shares_, gather_shares_;  // how the threads split the two passes
 };
 
 }  // namespace silosense::dem

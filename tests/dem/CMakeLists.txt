@@ -15,3 +15,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/triaxial.cmake)
 # White-box: the spatial re-sort is internal to dem/ (dem/src/neighbor_list.h).
 silosense_test(dem_cell_order_tests SOURCES cell_order_test.cpp LIBS silosense::dem LABEL unit)
 target_include_directories(dem_cell_order_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+silosense_test(dem_thread_shares_tests SOURCES thread_shares_test.cpp LIBS silosense::dem LABEL unit)
+target_include_directories(dem_thread_shares_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
