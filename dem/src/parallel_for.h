@@ -25,9 +25,9 @@ template <class F>
 double parallel_max(int threads, std::size_t n, F&& value) {
   const auto count = static_cast<long long>(n);
   double result = 0.0;
-#pragma omp parallel for num_threads(threads) schedule(static) \
-    reduction(max                                              \
-              : result) if (threads > 1 && n >= kMinParallel)
+  // clang-format off
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : result) if (threads > 1 && n >= kMinParallel)
+  // clang-format on
   for (long long i = 0; i < count; ++i) {
     const double v = value(static_cast<std::size_t>(i));
     if (v > result) result = v;
