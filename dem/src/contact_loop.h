@@ -62,7 +62,7 @@ class ContactLoop {
     if constexpr (kVector) {
       bool shear = true;
       for (const Params& q : params_) shear &= q.ks > 0.0;  // the kernels have no ks = 0 exit
-      const int widest = cpu_has_avx() ? 4 : 2;
+      const int widest = cpu_has_avx512() ? 8 : cpu_has_avx() ? 4 : 2;
       lanes_ = !shear ? 1 : options.pair_lanes == 0 ? widest : std::min(options.pair_lanes, widest);
     }
   }
@@ -231,7 +231,9 @@ class ContactLoop {
                     static_cast<std::size_t>(p.material[j]));
     };
     auto clear = [&](std::uint32_t k) { clear_pair(s.slots, k); };
-    if (lanes_ == 4) {
+    if (lanes_ == 8) {
+      avx512::linear_rows(s, lo, hi, params_of, clear);
+    } else if (lanes_ == 4) {
       avx::linear_rows(s, lo, hi, params_of, clear);
     } else {
       sse::linear_rows(s, lo, hi, params_of, clear);

@@ -1,8 +1,9 @@
 // The lane-generic body of linear_pairs_sse.h, included once per vector width inside its own
 // namespace (and, for AVX, inside a `#pragma GCC target` region). The including file defines:
 //   D, kLanes                       the vector type and its number of doubles
+//   M                               a lane mask (D itself, or AVX-512's __mmask8)
 //   make(const double (&)[kLanes])  a vector from per-lane values
-//   splat, neg, sqrt, select(mask, a, b), less, greater, equal, zero
+//   splat, neg, sqrt, select(mask, a, b), less, greater, equal (masks), zero
 //   store_all(v, out): the lanes to out[0..kLanes)
 //   store1(v, ptrs), and after this file load3(ptrs) / store3(v, ptrs): 1 (or 3) consecutive
 //   doubles at each lane's pointer
@@ -14,16 +15,16 @@ struct V3 {
 };
 // Defined by the including file after this one (they need V3).
 template <class P>
-V3 load3(const P& ptr);
+[[gnu::always_inline]] inline V3 load3(const P& ptr);
 template <class P>
-void store3(const V3& v, const P& ptr);
+[[gnu::always_inline]] inline void store3(const V3& v, const P& ptr);
 inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline V3 operator*(D s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
 inline V3 operator*(const V3& a, D s) { return {a.x * s, a.y * s, a.z * s}; }
 inline V3 operator/(const V3& a, D s) { return {a.x / s, a.y / s, a.z / s}; }
 inline V3 neg(const V3& a) { return {neg(a.x), neg(a.y), neg(a.z)}; }
-inline V3 select(D mask, const V3& a, const V3& b) {
+inline V3 select(M mask, const V3& a, const V3& b) {
   return {select(mask, a.x, b.x), select(mask, a.y, b.y), select(mask, a.z, b.z)};
 }
 // Eigen's order for 3-vectors: (x + y) + z, and the textbook cross product.
@@ -128,7 +129,7 @@ template <class ParamsOf>
   V3 fs = neg(ks) * xi;
   const D limit = friction * fn_floor;
   const D fs2 = squared_norm(fs);
-  const D sliding = greater(fs2, limit * limit);
+  const M sliding = greater(fs2, limit * limit);
   const V3 fs_slide = fs * (limit / sqrt(fs2));
   const V3 xi_slide = neg(fs_slide) / ks;
   const V3 fs_stick = fs - dashpot_shear * root_mass * vt;

@@ -127,11 +127,12 @@ TEST(Determinism, SettlingIsIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(particles_differing(one, two), 0u);
 }
 
-// Reference: the scalar pass 1 (LinearPfc::evaluate one contact at a time). The SSE (2 lanes)
-// and AVX (4 lanes, where the CPU has it) kernels do the same IEEE operations in the same order
-// per lane, so a settling bed of two grain materials (per-lane parameters; sticking and sliding
-// contacts; separations that clear slots; rows whose touching pairs do not fill the lanes) must
-// come out bit for bit the same, with and without normal tension.
+// Reference: the scalar pass 1 (LinearPfc::evaluate one contact at a time). The SSE (2 lanes),
+// AVX (4 lanes) and AVX-512 (8 lanes) kernels (each where the CPU has it, else the widest it
+// has) do the same IEEE operations in the same order per lane, so a settling bed of two grain
+// materials (per-lane parameters; sticking and sliding contacts; separations that clear slots;
+// rows whose touching pairs do not fill the lanes) must come out bit for bit the same, with and
+// without normal tension.
 TEST(Determinism, VectorPairKernelsMatchOneAtATime) {
   Material soft = linear_material("soft", 1e5, 0.3, 0.5);
   Material hard = linear_material("hard", 3e5, 0.6, 0.2);
@@ -152,7 +153,7 @@ TEST(Determinism, VectorPairKernelsMatchOneAtATime) {
       return e.frame();
     };
     const io::Frame one = run(1);
-    for (int lanes : {2, 4}) {
+    for (int lanes : {2, 4, 8}) {
       const io::Frame vec = run(lanes);
       ASSERT_EQ(one.size(), vec.size());
       EXPECT_EQ(particles_differing(one, vec), 0u) << "normal_tension " << tension << ", " << lanes << " lanes";

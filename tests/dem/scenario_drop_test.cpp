@@ -23,10 +23,12 @@ std::string read_text(const std::string& path) {
 }
 
 // Runs the scenario text and returns the rebound speed over the impact speed, from the file.
-double rebound_ratio(const std::string& text, const std::string& name) {
+// `tag` keeps the output file of each test its own (ctest runs them side by side).
+double rebound_ratio(const std::string& text, const std::string& name, const std::string& tag) {
   const Scenario scenario = parse_scenario(text, name);
   const std::string out =
-      (std::filesystem::temp_directory_path() / ("silosense_" + scenario.name + ".h5")).string();
+      (std::filesystem::temp_directory_path() / ("silosense_" + scenario.name + "_" + tag + ".h5"))
+          .string();
   {
     io::SnapshotWriter writer(out, scenario_run_info(scenario));
     run_scenario(scenario, writer);
@@ -47,7 +49,7 @@ const double kBeta = 0.3;
 // Reference: e = exp(-pi z / sqrt(1 - z^2)) with tension allowed (the file's setting).
 TEST(ScenarioDrop, ReboundSpeedInSnapshotMatchesRestitution) {
   const std::string path = std::string(DEM_TEST_DATA) + "/drop_test.toml";
-  const double ratio = rebound_ratio(read_text(path), path);
+  const double ratio = rebound_ratio(read_text(path), path, "tension");
   const double ref = std::exp(-std::numbers::pi * kBeta / std::sqrt(1.0 - kBeta * kBeta));
   std::printf("[ measured ] drop test rebound/impact %.6g (reference %.6g)\n", ratio, ref);
   EXPECT_NEAR(ratio / ref, 1.0, 0.01);
@@ -59,7 +61,7 @@ TEST(ScenarioDrop, ClampedDefaultGivesTheClampedRestitution) {
   const std::string path = std::string(DEM_TEST_DATA) + "/drop_test.toml";
   std::string text = read_text(path);
   text.replace(text.find("\nnormal_tension = true"), 22, "\nnormal_tension = false");
-  const double ratio = rebound_ratio(text, path);
+  const double ratio = rebound_ratio(text, path, "clamped");
   const double w0 = 1.0, a = kBeta, wd = std::sqrt(1.0 - kBeta * kBeta);
   const double ts = (std::numbers::pi - std::atan2(2.0 * a * wd, w0 * w0 - 2.0 * a * a)) / wd;
   const double ref = -std::exp(-a * ts) * (std::cos(wd * ts) - a / wd * std::sin(wd * ts));

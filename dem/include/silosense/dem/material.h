@@ -37,8 +37,8 @@ struct ModelOptions {
   // dashpot may turn the force attractive, which gives the textbook restitution formula.
   bool normal_tension = false;
   // The linear model evaluates touching contacts several at a time in vector lanes, with the
-  // same bits as one at a time: 0 takes the widest this CPU has (4 with AVX, else 2); 1, 2 or 4
-  // ask for that many (at most the widest), for the test that compares them.
+  // same bits as one at a time: 0 takes the widest this CPU has (8 with AVX-512, 4 with AVX,
+  // else 2); 1, 2, 4 or 8 ask for that many (at most the widest), for the test that compares them.
   int pair_lanes = 0;
 };
 
