@@ -5,15 +5,26 @@
 
 namespace silosense::dem {
 
-void ContactSlots::resize(std::size_t pairs, std::size_t wall_pairs) {
+void ContactSlots::resize(std::size_t pairs, std::size_t wall_pairs, int threads) {
   const auto k = static_cast<std::size_t>(stride);
-  history.assign(pairs * k, 0.0);
-  force.assign(pairs, Vec3::Zero());
-  torque_j.assign(pairs, Vec3::Zero());
-  overlap.assign(pairs, 0.0);
-  wall_history.assign(wall_pairs * k, 0.0);
-  wall_force.assign(wall_pairs, Vec3::Zero());
-  wall_overlap.assign(wall_pairs, 0.0);
+  history.resize(pairs * k);
+  force.resize(pairs);
+  torque_j.resize(pairs);
+  overlap.resize(pairs);
+  wall_history.resize(wall_pairs * k);
+  wall_force.resize(wall_pairs);
+  wall_overlap.resize(wall_pairs);
+  // Zeroed slot by slot in parallel: at every list rebuild this is megabytes, which one thread
+  // would write while the others wait.
+  parallel_for(threads, pairs, [&](std::size_t s) {
+    std::fill_n(history.data() + s * k, k, 0.0);
+    force[s].setZero();
+    torque_j[s].setZero();
+    overlap[s] = 0.0;
+  });
+  std::fill(wall_history.begin(), wall_history.end(), 0.0);
+  std::fill(wall_force.begin(), wall_force.end(), Vec3::Zero());
+  std::fill(wall_overlap.begin(), wall_overlap.end(), 0.0);
 }
 
 HistoryArchive save_history(const EngineState& s) {
@@ -28,29 +39,47 @@ HistoryArchive save_history(const EngineState& s) {
     return a;
   }
   a.rows = l.pair_begin.size() - 1;
+  // Two passes over the rows, each row by one thread (so the archive is the same for any thread
+  // count): count what each row keeps, then copy it to its place.
   a.pair_begin.assign(a.rows + 1, 0);
   a.wall_begin.assign(a.rows + 1, 0);
+  // Separated pairs are cleared to exactly 0; a bonded pair in tension keeps a negative one.
+  auto kept_pair = [&](std::uint32_t s_) { return c.overlap[s_] != 0.0; };
+  auto kept_wall = [&](std::uint32_t w) { return c.wall_overlap[w] > 0.0; };
+  parallel_for(s.threads, a.rows, [&](std::size_t i) {
+    std::uint32_t pairs = 0, walls = 0;
+    for (std::uint32_t s_ = l.pair_begin[i]; s_ < l.pair_begin[i + 1]; ++s_) pairs += kept_pair(s_);
+    for (std::uint32_t w = l.wall_begin[i]; w < l.wall_begin[i + 1]; ++w) walls += kept_wall(w);
+    a.pair_begin[i + 1] = pairs;
+    a.wall_begin[i + 1] = walls;
+  });
   for (std::size_t i = 0; i < a.rows; ++i) {
-    for (std::uint32_t s_ = l.pair_begin[i]; s_ < l.pair_begin[i + 1]; ++s_) {
-      // Separated pairs are cleared to exactly 0; a bonded pair in tension keeps a negative one.
-      if (c.overlap[s_] == 0.0) continue;
-      a.pair_partner.push_back(l.partner[s_]);
-      a.pair_values.insert(a.pair_values.end(),
-                           c.history.begin() + static_cast<std::ptrdiff_t>(s_ * k),
-                           c.history.begin() + static_cast<std::ptrdiff_t>((s_ + 1) * k));
-      a.pair_values.push_back(c.overlap[s_]);
-    }
-    a.pair_begin[i + 1] = static_cast<std::uint32_t>(a.pair_partner.size());
-    for (std::uint32_t w = l.wall_begin[i]; w < l.wall_begin[i + 1]; ++w) {
-      if (c.wall_overlap[w] <= 0.0) continue;
-      a.wall_index.push_back(l.wall_index[w]);
-      a.wall_values.insert(a.wall_values.end(),
-                           c.wall_history.begin() + static_cast<std::ptrdiff_t>(w * k),
-                           c.wall_history.begin() + static_cast<std::ptrdiff_t>((w + 1) * k));
-      a.wall_values.push_back(c.wall_overlap[w]);
-    }
-    a.wall_begin[i + 1] = static_cast<std::uint32_t>(a.wall_index.size());
+    a.pair_begin[i + 1] += a.pair_begin[i];
+    a.wall_begin[i + 1] += a.wall_begin[i];
   }
+  const std::size_t block = k + 1;  // the history, then the overlap
+  a.pair_partner.resize(a.pair_begin[a.rows]);
+  a.pair_values.resize(a.pair_begin[a.rows] * block);
+  a.wall_index.resize(a.wall_begin[a.rows]);
+  a.wall_values.resize(a.wall_begin[a.rows] * block);
+  parallel_for(s.threads, a.rows, [&](std::size_t i) {
+    std::size_t e = a.pair_begin[i];
+    for (std::uint32_t s_ = l.pair_begin[i]; s_ < l.pair_begin[i + 1]; ++s_) {
+      if (!kept_pair(s_)) continue;
+      a.pair_partner[e] = l.partner[s_];
+      std::copy_n(c.history.data() + s_ * k, k, &a.pair_values[e * block]);
+      a.pair_values[e * block + k] = c.overlap[s_];
+      ++e;
+    }
+    e = a.wall_begin[i];
+    for (std::uint32_t w = l.wall_begin[i]; w < l.wall_begin[i + 1]; ++w) {
+      if (!kept_wall(w)) continue;
+      a.wall_index[e] = l.wall_index[w];
+      std::copy_n(c.wall_history.data() + w * k, k, &a.wall_values[e * block]);
+      a.wall_values[e * block + k] = c.wall_overlap[w];
+      ++e;
+    }
+  });
   return a;
 }
 
@@ -60,7 +89,7 @@ void restore_history(const HistoryArchive& a, const std::vector<std::uint32_t>& 
   auto& c = s.slots;
   const auto k = static_cast<std::size_t>(c.stride);
   const std::size_t block = k + 1;
-  c.resize(l.pair_slots(), l.wall_slots());
+  c.resize(l.pair_slots(), l.wall_slots(), s.threads);
   if (a.rows == 0) return;
   const std::size_t n = l.pair_begin.size() - 1;
   auto old = [&](std::size_t i) {

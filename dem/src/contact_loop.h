@@ -110,13 +110,14 @@ class ContactLoop {
         pass1_shares_, gather_shares_);
   }
 
-  // Elastic energy of every touching contact, summed in slot order.
+  // Elastic energy of every touching contact: each row in slot order, the rows by fixed blocks
+  // (parallel_block_sum: the same bits on any thread count).
   double elastic_energy(const EngineState& s) const {
     const ParticleStore& p = s.particles;
     const NeighborLists& l = s.lists;
     const ContactSlots& c = s.slots;
-    double e = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    return parallel_block_sum<double>(s.threads, p.size(), [&](std::size_t i) {
+      double e = 0.0;
       for (std::uint32_t k = l.pair_begin[i]; k < l.pair_begin[i + 1]; ++k) {
         if (c.overlap[k] <= 0.0) continue;
         const std::size_t j = l.partner[k];
@@ -136,8 +137,8 @@ class ContactLoop {
                                       static_cast<std::size_t>(s.wall_material[l.wall_index[w]])),
                                g, &c.wall_history[w * kStride]);
       }
-    }
-    return e;
+      return e;
+    });
   }
 
  private:

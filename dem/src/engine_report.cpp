@@ -38,12 +38,24 @@ double Engine::total_mass_kg() const {
 EnergyBudget Engine::energy() const {
   const EngineState& s = impl_->s;
   const ParticleStore& p = s.particles;
+  // Checked every run.guard_every_steps steps: summed in parallel by fixed blocks (the same bits
+  // on any thread count) so that the other threads do not wait on it.
+  struct Sums {
+    double kinetic = 0.0, gravitational = 0.0;
+    Sums& operator+=(const Sums& o) {
+      kinetic += o.kinetic;
+      gravitational += o.gravitational;
+      return *this;
+    }
+  };
+  const Sums sums = parallel_block_sum<Sums>(s.threads, p.size(), [&](std::size_t i) {
+    return Sums{0.5 * p.velocity[i].squaredNorm() / p.inv_mass[i] +
+                    0.5 * p.angular_velocity[i].squaredNorm() / p.inv_inertia[i],
+                -s.gravity.dot(p.position[i]) / p.inv_mass[i]};
+  });
   EnergyBudget e;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    e.kinetic_j += 0.5 * p.velocity[i].squaredNorm() / p.inv_mass[i] +
-                   0.5 * p.angular_velocity[i].squaredNorm() / p.inv_inertia[i];
-    e.gravitational_j -= s.gravity.dot(p.position[i]) / p.inv_mass[i];
-  }
+  e.kinetic_j = sums.kinetic;
+  e.gravitational_j = sums.gravitational;
   e.elastic_j = impl_->elastic_energy();
   return e;
 }

@@ -27,7 +27,8 @@ struct ContactSlots {
   std::vector<Vec3> wall_force;
   std::vector<double> wall_overlap;
 
-  void resize(std::size_t pairs, std::size_t wall_pairs);
+  // All slots zero (no contact), written by `threads` threads.
+  void resize(std::size_t pairs, std::size_t wall_pairs, int threads = 1);
 };
 
 // The touching contacts' history as the lists held it before a rebuild, by row (the particle

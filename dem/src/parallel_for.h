@@ -35,6 +35,28 @@ double parallel_max(int threads, std::size_t n, F&& value) {
   return result;
 }
 
+// The sum of term(i) over [0, n), by fixed blocks of items: each block summed in order, then the
+// blocks' sums in order, so the result is the same bits whatever the thread count. T is a value
+// type with += (a double, or a small struct of sums) whose default is zero.
+template <class T, class F>
+T parallel_block_sum(int threads, std::size_t n, F&& term) {
+  constexpr std::size_t kBlock = 1024;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<T> partial(blocks);
+  const auto count = static_cast<long long>(blocks);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && n >= kMinParallel)
+  for (long long b = 0; b < count; ++b) {
+    const std::size_t lo = static_cast<std::size_t>(b) * kBlock;
+    const std::size_t hi = std::min(n, lo + kBlock);
+    T sum{};
+    for (std::size_t i = lo; i < hi; ++i) sum += term(i);
+    partial[static_cast<std::size_t>(b)] = sum;
+  }
+  T total{};
+  for (const T& x : partial) total += x;
+  return total;
+}
+
 // Each thread's share of a loop's work, learnt from how long each took for its share the last
 // times: the vCPUs of a shared machine need not run at one speed (this VM's two differed by
 // 15-30 %), and an equal split then leaves the faster one waiting. Where the split falls changes

@@ -4,6 +4,7 @@
 // 1 against 2 threads).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -56,4 +57,27 @@ TEST(ThreadShares, UnevenSplitCoversEveryItemOnce) {
   // The first thread's range ends where 80 % of the first loop's work is done.
   EXPECT_EQ(ends[1], n);
   EXPECT_NEAR(static_cast<double>(prefix[ends[0]]) / static_cast<double>(prefix[n]), 0.8, 1e-3);
+}
+
+// parallel_block_sum (the energy guard's sums) gives the same bits on 1, 2 and 3 threads: terms
+// of wildly different sizes make any change of summation order show in the last bits, and the
+// result is the in-order sum of in-order sums of 1,024-item blocks.
+TEST(ParallelBlockSum, SameBitsOnAnyThreadCount) {
+  const std::size_t n = 5000;
+  auto term = [](std::size_t i) {
+    return (i % 7 == 0 ? 1e12 : 1.0) / static_cast<double>(i + 1) * (i % 2 ? -1.0 : 1.0);
+  };
+  double reference = 0.0;
+  for (std::size_t lo = 0; lo < n; lo += 1024) {
+    double block = 0.0;
+    for (std::size_t i = lo; i < std::min(n, lo + 1024); ++i) block += term(i);
+    reference += block;
+  }
+  double serial = 0.0;
+  for (std::size_t i = 0; i < n; ++i) serial += term(i);
+  EXPECT_NE(serial, reference);  // the terms do show a change of order
+  for (int threads : {1, 2, 3}) {
+    EXPECT_EQ(dem::parallel_block_sum<double>(threads, n, term), reference) << threads;
+  }
+  EXPECT_EQ(dem::parallel_block_sum<double>(2, 0, term), 0.0);
 }
