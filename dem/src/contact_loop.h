@@ -102,11 +102,7 @@ class ContactLoop {
     };
     parallel_two_loops_weighted(
         s.threads, n, row_work, [&](std::size_t lo, std::size_t hi) { pair_rows(s, lo, hi); },
-        gather_work,
-        [&](std::size_t i) {
-          gather(s, i);
-          after(i);
-        },
+        gather_work, [&](std::size_t lo, std::size_t hi) { gather_rows(s, lo, hi, after); },
         pass1_shares_, gather_shares_);
   }
 
@@ -245,9 +241,20 @@ class ContactLoop {
   void pair_rows_vector(EngineState&, std::size_t, std::size_t) const {}
 #endif
 
+  // Pass 2 for particles [lo, hi), each followed by `after(i)`: one inlined loop, so the arrays'
+  // addresses stay in registers instead of being reloaded after a call per particle.
+  template <class After>
+  [[gnu::flatten]] void gather_rows(EngineState& s, std::size_t lo, std::size_t hi,
+                                    After& after) const {
+    for (std::size_t i = lo; i < hi; ++i) {
+      gather(s, i);
+      after(i);
+    }
+  }
+
   // Pass 2 for particle i: gravity and its row contacts (summed by pass 1), then the slots where
   // it is the partner, then its walls, always in this order.
-  [[gnu::flatten]] void gather(EngineState& s, std::size_t i) const {
+  [[gnu::always_inline]] void gather(EngineState& s, std::size_t i) const {
     ParticleStore& p = s.particles;
     const NeighborLists& l = s.lists;
     const ContactSlots& c = s.slots;

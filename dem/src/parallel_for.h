@@ -111,8 +111,8 @@ std::size_t work_fraction_start(std::size_t n, double at, Work&& work_before) {
 
 // Two loops over [0, n), the second after the first has finished everywhere, in one parallel
 // region (one fork and join instead of two), each thread given a contiguous range of its share
-// of the work (`shares1`, `shares2`, learnt as the calls go) rather than of equal count. The
-// first loop's body takes the thread's whole range (lo, hi), the second's one item. Each item
+// of the work (`shares1`, `shares2`, learnt as the calls go) rather than of equal count. Each
+// loop's body takes the thread's whole range (lo, hi). Each item
 // runs exactly once per loop, on one thread, so the results are those of two parallel_for
 // calls.
 template <class Work1, class Body1, class Work2, class Body2>
@@ -121,7 +121,7 @@ void parallel_two_loops_weighted(int threads, std::size_t n, Work1&& work1, Body
                                  ThreadShares& shares2) {
   if (threads <= 1 || n < kMinParallel) {
     body1(std::size_t{0}, n);
-    for (std::size_t i = 0; i < n; ++i) body2(i);
+    body2(std::size_t{0}, n);
     return;
   }
   const auto team = static_cast<std::size_t>(threads);
@@ -144,8 +144,8 @@ void parallel_two_loops_weighted(int threads, std::size_t n, Work1&& work1, Body
     const double t1 = omp_get_wtime();
 #pragma omp barrier
     const double t2 = omp_get_wtime();
-    const std::size_t end2 = work_fraction_start(n, at(shares2, t + 1), work2);
-    for (std::size_t i = work_fraction_start(n, at(shares2, t), work2); i < end2; ++i) body2(i);
+    body2(work_fraction_start(n, at(shares2, t), work2),
+          work_fraction_start(n, at(shares2, t + 1), work2));
     if (t < team) {
       seconds1[t] = t1 - t0;
       seconds2[t] = omp_get_wtime() - t2;

@@ -49,7 +49,11 @@ TEST(ThreadShares, UnevenSplitCoversEveryItemOnce) {
         for (std::size_t i = lo; i < hi; ++i) ++first[i];
         ends[lo == 0 ? 0 : 1] = hi;
       },
-      work, [&](std::size_t i) { ++second[i]; }, a, b);
+      work,
+      [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) ++second[i];
+      },
+      a, b);
   for (std::size_t i = 0; i < n; ++i) {
     ASSERT_EQ(first[i], 1) << i;
     ASSERT_EQ(second[i], 1) << i;
