@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <numeric>
 
 #include "engine_state.h"
 #include "parallel_for.h"
@@ -53,10 +54,8 @@ HistoryArchive save_history(const EngineState& s) {
     a.pair_begin[i + 1] = pairs;
     a.wall_begin[i + 1] = walls;
   });
-  for (std::size_t i = 0; i < a.rows; ++i) {
-    a.pair_begin[i + 1] += a.pair_begin[i];
-    a.wall_begin[i + 1] += a.wall_begin[i];
-  }
+  std::partial_sum(a.pair_begin.begin(), a.pair_begin.end(), a.pair_begin.begin());
+  std::partial_sum(a.wall_begin.begin(), a.wall_begin.end(), a.wall_begin.begin());
   const std::size_t block = k + 1;  // the history, then the overlap
   a.pair_partner.resize(a.pair_begin[a.rows]);
   a.pair_values.resize(a.pair_begin[a.rows] * block);
