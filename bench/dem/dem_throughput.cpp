@@ -1,16 +1,19 @@
-// dem_throughput [PARTICLES] [STEPS] [SETTLE_THREADS] [SETTLE_S]: builds a bed of PARTICLES (default 20,000) polydisperse
-// grains (r 9-11 mm, corn-like linear contact as in the thesis' model 3, kn = 4.5e5 N/m) in a
-// closed box, lets it fall and settle, then times STEPS dynamic steps (local damping off)
-// on 1 and 2 threads and prints particle-steps per second.
-// dem_throughput --scaling [STEPS] [SETTLE_S]: one 5,000-grain bed (fall SETTLE_S = 0.15 s, then
-// 0.1 s of local damping) tiled to 5,000, 20,000 and 80,000 grains, so the packing is the same;
-// prints the CPU time per particle-step of each on 1 thread and the spread (target: 20 %).
+// dem_throughput [PARTICLES] [STEPS] [SETTLE_THREADS] [SETTLE_S]: builds a bed of PARTICLES
+// (default 20,000) polydisperse grains (r 9-11 mm, corn-like linear contact as in the thesis' model
+// 3, kn = 4.5e5 N/m) in a closed box, lets it fall and settle, then times STEPS dynamic steps
+// (local damping off) on 1 and 2 threads and prints particle-steps per second. dem_throughput
+// --scaling [STEPS] [SETTLE_S] [ROUNDS] [ONLY_TILES]: one 5,000-grain bed (fall SETTLE_S = 0.15 s,
+// then 0.1 s of local damping) tiled to 5,000, 20,000 and 80,000 grains, so the packing is the
+// same; times the three on 1 thread in ROUNDS (3) interleaved rounds and prints the CPU time per
+// particle-step of each, their best and the spread (target: 20 %). ONLY_TILES (1, 2 or 4) builds
+// and times that tiling alone, for a profiler.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -80,10 +83,11 @@ Rate rate(Engine& e, int threads, int steps) {
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double work = static_cast<double>(e.particle_count()) * steps;
   const double r = work / s;
-  std::printf("threads %d: %d steps of %zu particles in %.2f s wall, %.2f s CPU: %.3g "
-              "particle-steps/s wall, %.3g per CPU-second (%zu list rebuilds, %zu contacts)\n",
-              threads, steps, e.particle_count(), s, cpu, r, work / cpu,
-              e.neighbor_rebuilds() - rebuilds, e.contact_count());
+  std::printf(
+      "threads %d: %d steps of %zu particles in %.2f s wall, %.2f s CPU: %.3g "
+      "particle-steps/s wall, %.3g per CPU-second (%zu list rebuilds, %zu contacts)\n",
+      threads, steps, e.particle_count(), s, cpu, r, work / cpu, e.neighbor_rebuilds() - rebuilds,
+      e.contact_count());
   return {r, work / cpu};
 }
 
@@ -103,68 +107,109 @@ constexpr double kTileSettleS = 0.1;  // local damping on a tiled bed before it 
 // Width of the square box that bed(count) fills.
 double bed_width(int count) { return std::ceil(std::sqrt(count / 40.0)) * 0.0222; }
 
-// One settled bed of 5,000 grains tiled 1x1, 2x2 and 4x4 in a box as many times wider: the same
-// packing and contacts per grain at 5k, 20k and 80k, so only N changes.
-int scaling(int steps, double settle_s) {
+// One settled bed of 5,000 grains tiled n x n in a box n times wider: the same packing and
+// contacts per grain at 5k, 20k and 80k, so only N changes.
+Engine tiled_bed(const silosense::io::Frame& f, double width, int n) {
+  SystemSpec spec = bed(1);
+  spec.particles.clear();
+  spec.walls.clear();
+  for (int tx = 0; tx < n; ++tx) {
+    for (int ty = 0; ty < n; ++ty) {
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        ParticleSpec p;
+        p.position =
+            Vec3(f.position[i][0] + tx * width, f.position[i][1] + ty * width, f.position[i][2]);
+        p.velocity = Vec3(f.velocity[i][0], f.velocity[i][1], f.velocity[i][2]);
+        p.angular_velocity =
+            Vec3(f.angular_velocity[i][0], f.angular_velocity[i][1], f.angular_velocity[i][2]);
+        p.radius = f.radius[i];
+        p.material = "corn";
+        spec.particles.push_back(p);
+      }
+    }
+  }
+  const double w = n * width;
+  auto plane = [&](Vec3 point, Vec3 normal) {
+    spec.walls.push_back({"", PlaneWall{point, normal}, "wall", std::nullopt});
+  };
+  plane(Vec3::Zero(), Vec3::UnitX());
+  plane(Vec3(w, 0, 0), -Vec3::UnitX());
+  plane(Vec3::Zero(), Vec3::UnitY());
+  plane(Vec3(0, w, 0), -Vec3::UnitY());
+  plane(Vec3::Zero(), Vec3::UnitZ());
+  Engine e(spec);
+  // The seed's side walls are gone between tiles, and its pressed edge grains push apart:
+  // without this the larger beds lost most of their contacts during the timed steps (1.2 ->
+  // 0.34 per grain at 80,000), so they did less work per grain than the 5,000 one.
+  e.set_threads(2);
+  e.set_local_damping(0.7);
+  e.advance(kTileSettleS);
+  e.set_local_damping(0.0);
+  return e;
+}
+
+double per_grain(const Engine& e) {
+  return static_cast<double>(e.contact_count()) / static_cast<double>(e.particle_count());
+}
+
+// The three beds timed in `rounds` interleaved rounds (the order rotated each round), so a
+// slow phase of the shared machine falls on every size alike rather than on whichever ran then.
+// Other tenants only ever add time, so each size's best round is its estimate; the spread is
+// taken between the bests and, for comparison, within each round. `only_tiles` > 0 builds and
+// times that tiling alone (for a profiler).
+int scaling(int steps, double settle_s, int rounds, int only_tiles) {
   const int seed_count = 5000;
   Engine seed = settled_bed(seed_count, 2, settle_s, 0.1);
   const silosense::io::Frame f = seed.frame();
   const double width = bed_width(seed_count);
-  double cost[3];
-  const int tiles[] = {1, 2, 4};
-  for (int t = 0; t < 3; ++t) {
-    SystemSpec spec = bed(1);
-    spec.particles.clear();
-    spec.walls.clear();
-    const int n = tiles[t];
-    for (int tx = 0; tx < n; ++tx) {
-      for (int ty = 0; ty < n; ++ty) {
-        for (std::size_t i = 0; i < f.size(); ++i) {
-          ParticleSpec p;
-          p.position = Vec3(f.position[i][0] + tx * width, f.position[i][1] + ty * width, f.position[i][2]);
-          p.velocity = Vec3(f.velocity[i][0], f.velocity[i][1], f.velocity[i][2]);
-          p.angular_velocity =
-              Vec3(f.angular_velocity[i][0], f.angular_velocity[i][1], f.angular_velocity[i][2]);
-          p.radius = f.radius[i];
-          p.material = "corn";
-          spec.particles.push_back(p);
-        }
-      }
-    }
-    const double w = n * width;
-    auto plane = [&](Vec3 point, Vec3 normal) {
-      spec.walls.push_back({"", PlaneWall{point, normal}, "wall", std::nullopt});
-    };
-    plane(Vec3::Zero(), Vec3::UnitX());
-    plane(Vec3(w, 0, 0), -Vec3::UnitX());
-    plane(Vec3::Zero(), Vec3::UnitY());
-    plane(Vec3(0, w, 0), -Vec3::UnitY());
-    plane(Vec3::Zero(), Vec3::UnitZ());
-    Engine e(spec);
-    // The seed's side walls are gone between tiles, and its pressed edge grains push apart:
-    // without this the larger beds lost most of their contacts during the timed steps (1.2 ->
-    // 0.34 per grain at 80,000), so they did less work per grain than the 5,000 one.
-    e.set_threads(2);
-    e.set_local_damping(0.7);
-    e.advance(kTileSettleS);
-    e.set_local_damping(0.0);
-    const double before = static_cast<double>(e.contact_count()) / static_cast<double>(e.particle_count());
-    cost[t] = 1e9 / rate(e, 1, steps).cpu;
-    std::printf("bed of %zu (%dx%d tiles): %.2f contacts per grain before, %.2f after the timed steps\n",
-                e.particle_count(), n, n, before,
-                static_cast<double>(e.contact_count()) / static_cast<double>(e.particle_count()));
+  std::vector<int> tiles = {1, 2, 4};
+  if (only_tiles > 0) tiles = {only_tiles};
+  std::vector<Engine> beds;
+  for (int n : tiles) {
+    beds.push_back(tiled_bed(f, width, n));
+    std::printf("bed of %zu (%dx%d tiles): %.2f contacts per grain after settling\n",
+                beds.back().particle_count(), n, n, per_grain(beds.back()));
   }
-  const double lo = std::min({cost[0], cost[1], cost[2]});
-  const double hi = std::max({cost[0], cost[1], cost[2]});
-  std::printf("CPU ns per particle-step: 5k %.0f, 20k %.0f, 80k %.0f; spread %.0f %% (target <= 20 %%)\n",
-              cost[0], cost[1], cost[2], 100.0 * (hi / lo - 1.0));
+  const std::size_t sizes = beds.size();
+  std::vector<double> best(sizes, std::numeric_limits<double>::infinity());
+  std::vector<double> round_spread;
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<double> cost(sizes);
+    for (std::size_t q = 0; q < sizes; ++q) {
+      const std::size_t t = (q + static_cast<std::size_t>(r)) % sizes;
+      cost[t] = 1e9 / rate(beds[t], 1, steps).cpu;
+      best[t] = std::min(best[t], cost[t]);
+    }
+    std::printf("round %d: CPU ns per particle-step", r + 1);
+    for (std::size_t t = 0; t < sizes; ++t) {
+      std::printf(" %zuk %.0f", beds[t].particle_count() / 1000, cost[t]);
+    }
+    const auto [lo, hi] = std::minmax_element(cost.begin(), cost.end());
+    round_spread.push_back(100.0 * (*hi / *lo - 1.0));
+    if (sizes > 1) std::printf("; spread %.0f %%", round_spread.back());
+    std::printf("\n");
+  }
+  for (std::size_t t = 0; t < sizes; ++t) {
+    std::printf("bed of %zu: %.2f contacts per grain after the timed rounds\n",
+                beds[t].particle_count(), per_grain(beds[t]));
+  }
+  std::printf("best of %d rounds: CPU ns per particle-step", rounds);
+  for (std::size_t t = 0; t < sizes; ++t) {
+    std::printf(" %zuk %.0f", beds[t].particle_count() / 1000, best[t]);
+  }
+  if (sizes > 1) {
+    const auto [lo, hi] = std::minmax_element(best.begin(), best.end());
+    const auto [rlo, rhi] = std::minmax_element(round_spread.begin(), round_spread.end());
+    std::printf("; spread %.0f %% (target <= 20 %%; rounds %.0f-%.0f %%)",
+                100.0 * (*hi / *lo - 1.0), *rlo, *rhi);
+  }
+  std::printf("\n");
   return 0;
 }
 
-
 constexpr const char* kUsage =
     "usage: dem_throughput [PARTICLES] [STEPS] [SETTLE_THREADS] [SETTLE_S]\n"
-    "       dem_throughput --scaling [STEPS] [SETTLE_S]\n";
+    "       dem_throughput --scaling [STEPS] [SETTLE_S] [ROUNDS] [ONLY_TILES: 1, 2 or 4]\n";
 
 // argv[k] as a positive number, or `fallback` when absent; anything else is a usage error.
 double positive_arg(int argc, char** argv, int k, double fallback, const char* what) {
@@ -172,15 +217,21 @@ double positive_arg(int argc, char** argv, int k, double fallback, const char* w
   char* end = nullptr;
   const double v = std::strtod(argv[k], &end);
   if (end == argv[k] || *end != '\0' || !(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string(what) + " must be a positive number, not \"" +
-                                argv[k] + "\"");
+    throw std::invalid_argument(std::string(what) + " must be a positive number, not \"" + argv[k] +
+                                "\"");
   return v;
 }
 
 int run(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--scaling") {
+    const double rounds = positive_arg(argc, argv, 4, 3, "ROUNDS");
+    const double only = positive_arg(argc, argv, 5, 0, "ONLY_TILES");
+    if (argc > 5 && only != 1 && only != 2 && only != 4)
+      throw std::invalid_argument("ONLY_TILES must be 1, 2 or 4, not \"" + std::string(argv[5]) +
+                                  "\"");
     return scaling(static_cast<int>(positive_arg(argc, argv, 2, 500, "STEPS")),
-                   positive_arg(argc, argv, 3, 0.15, "SETTLE_S"));
+                   positive_arg(argc, argv, 3, 0.15, "SETTLE_S"), static_cast<int>(rounds),
+                   static_cast<int>(only));
   }
   const int count = static_cast<int>(positive_arg(argc, argv, 1, 20000, "PARTICLES"));
   const int steps = static_cast<int>(positive_arg(argc, argv, 2, 2000, "STEPS"));
@@ -197,7 +248,8 @@ int run(int argc, char** argv) {
   e.set_local_damping(0.7);
   while (e.time_s() < settle_s + 0.1) e.step();
   std::printf("settled %.2f + 0.1 s in %.1f s wall: mechanical ratio %.2e, max overlap %.3g r\n",
-              settle_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+              settle_s,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
               e.mechanical_ratio(), e.max_overlap_ratio());
   // Throughput of the dynamic phase: viscous damping only, as during discharge.
   e.set_local_damping(0.0);
