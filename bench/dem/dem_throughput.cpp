@@ -1,12 +1,13 @@
 // dem_throughput [PARTICLES] [STEPS] [SETTLE_THREADS] [SETTLE_S]: builds a bed of PARTICLES
 // (default 20,000) polydisperse grains (r 9-11 mm, corn-like linear contact as in the thesis' model
 // 3, kn = 4.5e5 N/m) in a closed box, lets it fall and settle, then times STEPS dynamic steps
-// (local damping off) on 1 and 2 threads and prints particle-steps per second. dem_throughput
-// --scaling [STEPS] [SETTLE_S] [ROUNDS] [ONLY_TILES]: one 5,000-grain bed (fall SETTLE_S = 0.15 s,
-// then 0.1 s of local damping) tiled to 5,000, 20,000 and 80,000 grains, so the packing is the
-// same; times the three on 1 thread in ROUNDS (3) interleaved rounds and prints the CPU time per
-// particle-step of each, their best and the spread (target: 20 %). ONLY_TILES (1, 2 or 4) builds
-// and times that tiling alone, for a profiler.
+// (local damping off) on 1 and 2 threads and prints particle-steps per second.
+//
+// dem_throughput --scaling [STEPS] [SETTLE_S] [ROUNDS] [ONLY_TILES]: one 5,000-grain bed (fall
+// SETTLE_S = 0.15 s, then 0.1 s of local damping) tiled to 5,000, 20,000 and 80,000 grains, so the
+// packing is the same; times the three on 1 thread in ROUNDS (3) interleaved rounds and prints the
+// CPU time per particle-step of each, their best and the spread (target: 20 %). ONLY_TILES (1, 2 or
+// 4) builds and times that tiling alone, for a profiler.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +25,19 @@
 using namespace silosense::dem;
 
 namespace {
+
+// A floor and four side walls of an open square box `width` wide, its corner at the origin.
+void set_box_walls(SystemSpec& spec, double width) {
+  spec.walls.clear();
+  auto plane = [&](Vec3 point, Vec3 normal) {
+    spec.walls.push_back({"", PlaneWall{point, normal}, "wall", std::nullopt});
+  };
+  plane(Vec3::Zero(), Vec3::UnitX());
+  plane(Vec3(width, 0, 0), -Vec3::UnitX());
+  plane(Vec3::Zero(), Vec3::UnitY());
+  plane(Vec3(0, width, 0), -Vec3::UnitY());
+  plane(Vec3::Zero(), Vec3::UnitZ());
+}
 
 SystemSpec bed(int count) {
   SystemSpec spec;
@@ -55,14 +69,7 @@ SystemSpec bed(int count) {
       }
     }
   }
-  auto plane = [&](Vec3 point, Vec3 normal) {
-    spec.walls.push_back({"", PlaneWall{point, normal}, "wall", std::nullopt});
-  };
-  plane(Vec3::Zero(), Vec3::UnitX());
-  plane(Vec3(width, 0, 0), -Vec3::UnitX());
-  plane(Vec3::Zero(), Vec3::UnitY());
-  plane(Vec3(0, width, 0), -Vec3::UnitY());
-  plane(Vec3::Zero(), Vec3::UnitZ());
+  set_box_walls(spec, width);
   spec.run.threads = 1;
   return spec;
 }
@@ -112,7 +119,6 @@ double bed_width(int count) { return std::ceil(std::sqrt(count / 40.0)) * 0.0222
 Engine tiled_bed(const silosense::io::Frame& f, double width, int n) {
   SystemSpec spec = bed(1);
   spec.particles.clear();
-  spec.walls.clear();
   for (int tx = 0; tx < n; ++tx) {
     for (int ty = 0; ty < n; ++ty) {
       for (std::size_t i = 0; i < f.size(); ++i) {
@@ -128,15 +134,7 @@ Engine tiled_bed(const silosense::io::Frame& f, double width, int n) {
       }
     }
   }
-  const double w = n * width;
-  auto plane = [&](Vec3 point, Vec3 normal) {
-    spec.walls.push_back({"", PlaneWall{point, normal}, "wall", std::nullopt});
-  };
-  plane(Vec3::Zero(), Vec3::UnitX());
-  plane(Vec3(w, 0, 0), -Vec3::UnitX());
-  plane(Vec3::Zero(), Vec3::UnitY());
-  plane(Vec3(0, w, 0), -Vec3::UnitY());
-  plane(Vec3::Zero(), Vec3::UnitZ());
+  set_box_walls(spec, n * width);
   Engine e(spec);
   // The seed's side walls are gone between tiles, and its pressed edge grains push apart:
   // without this the larger beds lost most of their contacts during the timed steps (1.2 ->
