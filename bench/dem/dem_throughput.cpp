@@ -220,20 +220,29 @@ double positive_arg(int argc, char** argv, int k, double fallback, const char* w
   return v;
 }
 
+// argv[k] as a whole count of at least 1 (up to 1e9), or `fallback` when absent: 0.5 steps must
+// be a usage error, not a run of zero steps that divides by zero.
+int count_arg(int argc, char** argv, int k, int fallback, const char* what) {
+  const double v = positive_arg(argc, argv, k, fallback, what);
+  if (v != std::floor(v) || v > 1e9)
+    throw std::invalid_argument(std::string(what) +
+                                " must be a whole number from 1 to 1e9, not \"" + argv[k] + "\"");
+  return static_cast<int>(v);
+}
+
 int run(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--scaling") {
-    const double rounds = positive_arg(argc, argv, 4, 3, "ROUNDS");
+    const int rounds = count_arg(argc, argv, 4, 3, "ROUNDS");
     const double only = positive_arg(argc, argv, 5, 0, "ONLY_TILES");
     if (argc > 5 && only != 1 && only != 2 && only != 4)
       throw std::invalid_argument("ONLY_TILES must be 1, 2 or 4, not \"" + std::string(argv[5]) +
                                   "\"");
-    return scaling(static_cast<int>(positive_arg(argc, argv, 2, 500, "STEPS")),
-                   positive_arg(argc, argv, 3, 0.15, "SETTLE_S"), static_cast<int>(rounds),
-                   static_cast<int>(only));
+    return scaling(count_arg(argc, argv, 2, 500, "STEPS"),
+                   positive_arg(argc, argv, 3, 0.15, "SETTLE_S"), rounds, static_cast<int>(only));
   }
-  const int count = static_cast<int>(positive_arg(argc, argv, 1, 20000, "PARTICLES"));
-  const int steps = static_cast<int>(positive_arg(argc, argv, 2, 2000, "STEPS"));
-  const int settle_threads = static_cast<int>(positive_arg(argc, argv, 3, 2, "SETTLE_THREADS"));
+  const int count = count_arg(argc, argv, 1, 20000, "PARTICLES");
+  const int steps = count_arg(argc, argv, 2, 2000, "STEPS");
+  const int settle_threads = count_arg(argc, argv, 3, 2, "SETTLE_THREADS");
   const double settle_s = positive_arg(argc, argv, 4, 0.3, "SETTLE_S");
   SystemSpec spec = bed(count);
   Engine e(spec);
