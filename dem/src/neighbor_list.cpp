@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 
 #include <omp.h>
 
@@ -70,7 +71,7 @@ double max_radius(const ParticleStore& p) {
 
 // Prefix sum of per-row counts into a CSR begin array.
 void prefix(std::vector<std::uint32_t>& begin) {
-  for (std::size_t k = 1; k < begin.size(); ++k) begin[k] += begin[k - 1];
+  std::partial_sum(begin.begin(), begin.end(), begin.begin());
 }
 
 // CSR rows 0..n-1 of what `visit(i, emit)` emits, in visit order, visiting each row once: each

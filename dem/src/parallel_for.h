@@ -112,9 +112,8 @@ std::size_t work_fraction_start(std::size_t n, double at, Work&& work_before) {
 // Two loops over [0, n), the second after the first has finished everywhere, in one parallel
 // region (one fork and join instead of two), each thread given a contiguous range of its share
 // of the work (`shares1`, `shares2`, learnt as the calls go) rather than of equal count. Each
-// loop's body takes the thread's whole range (lo, hi). Each item
-// runs exactly once per loop, on one thread, so the results are those of two parallel_for
-// calls.
+// loop's body takes the thread's whole range (lo, hi). Each item runs exactly once per loop, on
+// one thread, so the results are those of two parallel_for calls.
 template <class Work1, class Body1, class Work2, class Body2>
 void parallel_two_loops_weighted(int threads, std::size_t n, Work1&& work1, Body1&& body1,
                                  Work2&& work2, Body2&& body2, ThreadShares& shares1,
