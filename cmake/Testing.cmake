@@ -19,6 +19,8 @@ function(silosense_test name)
     set(T_TIMEOUT 600)
   endif()
   add_executable(${name} ${T_SOURCES})
+  # tests/support: helpers shared by the tests of several modules (presets, tolerances).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     SILOSENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

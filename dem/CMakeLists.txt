@@ -2,10 +2,7 @@
 silosense_module(dem
   SOURCES src/particle_store.cpp src/material.cpp src/wall.cpp src/hertz_mindlin.cpp
           src/neighbor_list.cpp src/contact_history.cpp src/engine.cpp src/engine_report.cpp
-          src/engine_silo.cpp src/engine_checkpoint.cpp src/floor_proximity.cpp src/silo_fill.cpp src/silo_spec.cpp
-          src/silo_run.cpp src/silo_driver_state.cpp src/silo_scenario.cpp src/scenario.cpp
+          src/engine_silo.cpp src/engine_checkpoint.cpp src/floor_proximity.cpp
+          src/engine_walls_motion.cpp src/engine_bonds.cpp
   DEPS silosense::io Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE_DEPS fmt::fmt)
-# Moving walls and the triaxial test (issue 9).
-target_sources(silosense_dem PRIVATE src/engine_walls_motion.cpp src/triaxial_spec.cpp
-                                     src/triaxial_cell.cpp src/triaxial_run.cpp src/engine_bonds.cpp)

@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # Fails when a module includes another module's private headers (anything under <module>/src),
-# or when a stage reaches against the one-way flow io -> dem -> surface -> optimize -> apps.
+# or when a stage reaches against the one-way flow of docs/ARCHITECTURE.md:
+#   io -> dem -> scenario -> surface -> optimize -> calibrate, report -> apps
+# (surface, optimize and report read files and io values, never the engine or its drivers).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 status=0
-modules=(io dem surface optimize)
+modules=(io dem scenario surface optimize calibrate report)
+for m in "${modules[@]}"; do
+  for sub in include src; do
+    [[ -d $m/$sub ]] || { echo "boundary: module $m has no $m/$sub/" >&2; status=1; }
+  done
+done
 for m in "${modules[@]}" apps tests bench; do
   [[ -d $m ]] || continue
   for other in "${modules[@]}"; do
@@ -17,18 +24,23 @@ for m in "${modules[@]}" apps tests bench; do
     fi
   done
 done
-# Upstream modules must not include downstream ones.
-check_not() {  # module, forbidden...
+# A module includes only the public headers of the modules it may use.
+allow() {  # module, allowed...
   local m=$1; shift
-  for f in "$@"; do
-    if grep -rn "#include \"silosense/$f/" "$m" 2>/dev/null; then
-      echo "boundary: $m includes silosense/$f, against the one-way data flow" >&2
+  local allowed=" $m $* "
+  for other in "${modules[@]}"; do
+    [[ $allowed == *" $other "* ]] && continue
+    if grep -rnE "#include +[\"<]silosense/$other/" "$m" 2>/dev/null; then
+      echo "boundary: $m includes silosense/$other, against the one-way data flow" >&2
       status=1
     fi
   done
 }
-check_not io dem surface optimize
-check_not dem surface optimize
-check_not surface dem optimize
-check_not optimize dem
+allow io
+allow dem io
+allow scenario io dem
+allow surface io
+allow optimize io surface
+allow calibrate io dem scenario surface optimize
+allow report io surface optimize
 exit $status

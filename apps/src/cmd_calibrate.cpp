@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "calibrate/calibrator.h"
-#include "calibrate/silo_evaluator.h"
+#include "silosense/calibrate/calibrator.h"
+#include "silosense/calibrate/silo_evaluator.h"
 #include "command.h"
 #include "silosense/io/errors.h"
 

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "command.h"
-#include "report/report.h"
+#include "silosense/report/report.h"
 
 namespace silosense::app {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "command.h"
 #include "progress.h"
-#include "silosense/dem/silo_run.h"
+#include "silosense/scenario/silo_run.h"
 #include "silosense/io/checkpoint_file.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/io/toml_reader.h"
@@ -75,15 +75,15 @@ int run_simulate(SimulateArgs a) {
     if (a.checkpoint.empty() && a.checkpoint_every_s > 0.0) a.checkpoint = a.output + ".ckpt";
   }
 
-  const auto scenario = dem::parse_silo_scenario(text, path);
+  const auto scenario = scenario::parse_silo_scenario(text, path);
   for (const auto& w : scenario.silo.warnings) fmt::print(stderr, "warning: {}: {}\n", path, w);
-  io::SnapshotWriter writer(a.output, dem::silo_run_info(scenario),
+  io::SnapshotWriter writer(a.output, scenario::silo_run_info(scenario),
                             resume ? io::SnapshotWriter::Mode::kAppend
                                    : io::SnapshotWriter::Mode::kCreate);
-  dem::SiloRunOptions options;
+  scenario::SiloRunOptions options;
   options.threads = a.threads;
   if (!a.quiet)
-    options.progress = [&](const dem::SiloProgress& p) { print_silo_progress(scenario.name, p); };
+    options.progress = [&](const scenario::SiloProgress& p) { print_silo_progress(scenario.name, p); };
   options.progress_every_s = progress_period_s();
   if (a.checkpoint_every_s > 0.0) {
     options.checkpoint_path = a.checkpoint;
@@ -93,7 +93,7 @@ int run_simulate(SimulateArgs a) {
                                 {"cli.checkpoint_every_s", fmt::format("{}", a.checkpoint_every_s)}};
   }
   if (resume) options.resume = &*resume;
-  const auto summary = dem::run_silo(scenario, writer, options);
+  const auto summary = scenario::run_silo(scenario, writer, options);
   // The run is complete: its checkpoint would only resume a finished run.
   if (!options.checkpoint_path.empty()) std::filesystem::remove(options.checkpoint_path);
   fmt::print("{}\n", summary.message);

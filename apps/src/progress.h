@@ -7,16 +7,16 @@
 #include <cstdio>
 #include <string>
 
-#include "silosense/dem/silo_run.h"
+#include "silosense/scenario/silo_run.h"
 
 namespace silosense::app {
 
-inline const char* phase_name(dem::SiloPhase p) {
+inline const char* phase_name(scenario::SiloPhase p) {
   switch (p) {
-    case dem::SiloPhase::kFill: return "fill";
-    case dem::SiloPhase::kSettle: return "settle";
-    case dem::SiloPhase::kDischarge: return "discharge";
-    case dem::SiloPhase::kDone: return "done";
+    case scenario::SiloPhase::kFill: return "fill";
+    case scenario::SiloPhase::kSettle: return "settle";
+    case scenario::SiloPhase::kDischarge: return "discharge";
+    case scenario::SiloPhase::kDone: return "done";
   }
   return "";
 }
@@ -27,11 +27,11 @@ inline bool progress_to_terminal() { return isatty(fileno(stderr)) != 0; }
 inline double progress_period_s() { return progress_to_terminal() ? 1.0 : 10.0; }
 
 // Prints a progress line; `label` names the run (several runs share a terminal in the demo).
-inline void print_silo_progress(const std::string& label, const dem::SiloProgress& p) {
+inline void print_silo_progress(const std::string& label, const scenario::SiloProgress& p) {
   std::string detail;
-  if (p.phase == dem::SiloPhase::kFill)
+  if (p.phase == scenario::SiloPhase::kFill)
     detail = fmt::format("stage {:.0f}/{:.0f}", p.phase_time_s, p.phase_limit_s);
-  else if (p.phase == dem::SiloPhase::kSettle)
+  else if (p.phase == scenario::SiloPhase::kSettle)
     detail = fmt::format("t = {:.2f} s (max {:.3g} s), mechanical ratio {:.2e}", p.phase_time_s,
                          p.phase_limit_s, p.mechanical_ratio);
   else
@@ -42,7 +42,7 @@ inline void print_silo_progress(const std::string& label, const dem::SiloProgres
   fmt::print(stderr, "{}[{}] {:9} {:6} grains  {}  {:.2e} particle-steps/s, {:.0f} s elapsed{}{}",
              tty ? "\r\033[K" : "", label, phase_name(p.phase), p.particles, detail,
              p.particle_steps_per_s, p.wall_time_s, eta,
-             tty && p.phase != dem::SiloPhase::kDone ? "" : "\n");
+             tty && p.phase != scenario::SiloPhase::kDone ? "" : "\n");
   std::fflush(stderr);
 }
 

@@ -8,8 +8,8 @@
 #include <fstream>
 
 #include "command.h"
-#include "report/gnuplot.h"
-#include "silosense/dem/triaxial.h"
+#include "silosense/report/gnuplot.h"
+#include "silosense/scenario/triaxial.h"
 #include "silosense/io/errors.h"
 
 namespace silosense::app {
@@ -33,7 +33,7 @@ void write_file(const fs::path& path, const std::string& text) {
                                      path.string()));
 }
 
-std::string samples_csv(const dem::TriaxialResult& r) {
+std::string samples_csv(const scenario::TriaxialResult& r) {
   std::string out =
       "time_s,segment,axial_strain,radial_strain,volumetric_strain,axial_stress_pa,"
       "radial_stress_pa,deviatoric_stress_pa\n";
@@ -44,7 +44,7 @@ std::string samples_csv(const dem::TriaxialResult& r) {
   return out;
 }
 
-std::string summary_json(const dem::TriaxialScenario& s, const dem::TriaxialResult& r) {
+std::string summary_json(const scenario::TriaxialScenario& s, const scenario::TriaxialResult& r) {
   return fmt::format(
       "{{\n  \"scenario\": \"{}\",\n  \"particles\": {},\n  \"radius_scale\": {:.9g},\n"
       "  \"sample_porosity\": {:.6g},\n  \"confining_stress_pa\": {:.9g},\n"
@@ -68,7 +68,7 @@ std::string summary_json(const dem::TriaxialScenario& s, const dem::TriaxialResu
 
 // Two panels as in the thesis' figures 6.19 and 6.20.
 report::Figure stress_strain_figure(const std::string& id, const std::string& csv_name,
-                                    const dem::TriaxialResult& r) {
+                                    const scenario::TriaxialResult& r) {
   report::Figure f;
   f.id = id;
   f.width_px = 1000;
@@ -100,17 +100,17 @@ report::Figure stress_strain_figure(const std::string& id, const std::string& cs
 
 int simulate_triaxial(const io::TomlDocument& doc, const std::string& output, int threads,
                       bool quiet) {
-  const auto scenario = dem::parse_triaxial_scenario(doc.text, doc.path);
+  const auto scenario = scenario::parse_triaxial_scenario(doc.text, doc.path);
   const fs::path stem = output_stem(output);
   const fs::path dir = stem.has_parent_path() ? stem.parent_path() : fs::path(".");
   if (!fs::is_directory(dir))
     throw io::InputError(fmt::format("-o {}: folder {} does not exist; create it first", output,
                                      dir.string()));
-  dem::TriaxialOptions options;
+  scenario::TriaxialOptions options;
   options.threads = threads;
   auto last = std::chrono::steady_clock::now();
   if (!quiet)
-    options.progress = [&](const dem::TriaxialProgress& p) {
+    options.progress = [&](const scenario::TriaxialProgress& p) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last).count() < 2.0) return;
       last = now;
@@ -118,7 +118,7 @@ int simulate_triaxial(const io::TomlDocument& doc, const std::string& output, in
                  p.wall_time_s);
       std::fflush(stderr);
     };
-  const auto r = dem::run_triaxial(scenario, options);
+  const auto r = scenario::run_triaxial(scenario, options);
   const std::string id = stem.filename().string();
   write_file(dir / (id + ".csv"), samples_csv(r));
   write_file(dir / (id + ".json"), summary_json(scenario, r));

@@ -32,13 +32,14 @@
 #include <vector>
 
 #include "silosense/dem/engine.h"
-#include "silosense/dem/silo_run.h"
-#include "silosense/dem/silo_spec.h"
+#include "silosense/scenario/silo_run.h"
+#include "silosense/scenario/silo_spec.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/snapshot_file.h"
 
 using namespace silosense;
 using namespace silosense::dem;
+using namespace silosense::scenario;
 
 namespace {
 
@@ -85,7 +86,7 @@ SystemSpec discharge_spec(const SiloScenario& s, const io::Frame& bed, int threa
 
 Engine discharge_engine(const SiloScenario& s, const io::Frame& bed, int threads, double dt) {
   Engine e(discharge_spec(s, bed, threads, dt));
-  for (std::size_t h = 0; h < s.silo.geometry.gates.size(); ++h) e.set_floor_hole_open(1, h, true);
+  for (const auto& gate : s.silo.geometry.gates) e.set_hole_open(e.wall("floor"), gate.name, true);
   return e;
 }
 

@@ -6,6 +6,7 @@
 #include "silosense/dem/engine.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -441,22 +442,19 @@ std::size_t Engine::remove_particles_below(double z_m) {
       [z_m](const ParticleStore& p, std::size_t i) { return p.position[i].z() < z_m; });
 }
 
-void Engine::remove_wall(std::size_t index) {
-  EngineState& s = impl_->s;
-  if (index >= s.walls.size() || !s.wall_active[index]) return;
-  s.wall_active[index] = 0;
-  impl_->rebuild();
+WallId Engine::wall(std::string_view name) const {
+  const EngineState& s = impl_->s;
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    if (s.wall_names[w] == name) return WallId(w);
+  throw io::InputError(fmt::format("no wall named \"{}\"; the walls are: {}", name,
+                                   fmt::join(s.wall_names, ", ")));
 }
 
-void Engine::remove_wall(std::string_view name) {
+void Engine::remove_wall(WallId wall) {
   EngineState& s = impl_->s;
-  for (std::size_t w = 0; w < s.walls.size(); ++w) {
-    if (s.wall_names[w] == name) {
-      remove_wall(w);
-      return;
-    }
-  }
-  throw io::InputError(fmt::format("no wall named \"{}\"", name));
+  if (wall.index_ >= s.walls.size() || !s.wall_active[wall.index_]) return;
+  s.wall_active[wall.index_] = 0;
+  impl_->rebuild();
 }
 
 }  // namespace silosense::dem

@@ -19,12 +19,10 @@ double Engine::time_s() const { return impl_->s.time; }
 std::int64_t Engine::step_index() const { return impl_->s.step; }
 double Engine::time_step_s() const { return impl_->s.dt; }
 double Engine::critical_time_step_s() const { return impl_->s.dt_critical; }
-const RunSettings& Engine::settings() const { return impl_->s.run; }
 const ParticleStore& Engine::particles() const { return impl_->s.particles; }
 std::size_t Engine::particle_count() const { return impl_->s.particles.size(); }
 double Engine::removed_mass_kg() const { return impl_->s.removed_mass; }
-std::size_t Engine::wall_count() const { return impl_->s.walls.size(); }
-bool Engine::wall_active(std::size_t index) const { return impl_->s.wall_active.at(index) != 0; }
+bool Engine::wall_active(WallId wall) const { return impl_->s.wall_active.at(wall.index_) != 0; }
 std::size_t Engine::neighbor_rebuilds() const { return impl_->s.rebuilds; }
 double Engine::particle_steps() const { return impl_->s.particle_steps; }
 

@@ -1,6 +1,7 @@
 // Engine operations a silo run needs between steps: adding grains (pluviation), switching local
 // damping between settling and discharge, and opening gates in the floor.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <set>
@@ -48,11 +49,17 @@ void Engine::set_local_damping(double alpha) {
   impl_->s.run.local_damping = alpha;
 }
 
-void Engine::set_floor_hole_open(std::size_t wall, std::size_t hole, bool open) {
+void Engine::set_hole_open(WallId floor, std::string_view hole, bool open) {
   EngineState& s = impl_->s;
-  if (wall >= s.walls.size() || hole >= s.walls[wall].hole_count())
-    throw io::RuntimeFailure(fmt::format("internal: no hole {} in wall {}", hole, wall));
-  s.walls[wall].set_hole_open(hole, open);
+  if (floor.index_ >= s.walls.size())
+    throw io::InputError(fmt::format("set_hole_open: no wall {}", floor.index_));
+  PreparedWall& w = s.walls[floor.index_];
+  const std::optional<std::size_t> k = w.hole_index(hole);
+  if (!k)
+    throw io::InputError(fmt::format("wall \"{}\" has no hole named \"{}\"; its holes are: {}",
+                                     s.wall_names[floor.index_], hole,
+                                     fmt::join(w.hole_names(), ", ")));
+  w.set_hole_open(*k, open);
 }
 
 }  // namespace silosense::dem

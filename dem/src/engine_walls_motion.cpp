@@ -56,7 +56,7 @@ bool advance_walls(EngineState& s) {
 namespace {
 
 const PreparedWall& checked_wall(const EngineState& s, std::size_t wall, const char* what) {
-  if (wall >= s.walls.size())
+  if (wall >= s.walls.size())  // a handle of another engine
     throw io::InputError(fmt::format("{}: no wall {} (the engine has {})", what, wall,
                                      s.walls.size()));
   return s.walls[wall];
@@ -64,7 +64,8 @@ const PreparedWall& checked_wall(const EngineState& s, std::size_t wall, const c
 
 }  // namespace
 
-void Engine::set_wall_velocity(std::size_t wall, const Vec3& velocity_m_s) {
+void Engine::set_wall_velocity(WallId id, const Vec3& velocity_m_s) {
+  const std::size_t wall = id.index_;
   EngineState& s = impl_->s;
   const PreparedWall& w = checked_wall(s, wall, "set_wall_velocity");
   if (!w.is_plane() && !w.is_cylinder() && velocity_m_s.squaredNorm() > 0.0)
@@ -74,7 +75,8 @@ void Engine::set_wall_velocity(std::size_t wall, const Vec3& velocity_m_s) {
   s.walls[wall].set_velocity(velocity_m_s);
 }
 
-void Engine::set_wall_radial_velocity(std::size_t wall, double radial_velocity_m_s) {
+void Engine::set_wall_radial_velocity(WallId id, double radial_velocity_m_s) {
+  const std::size_t wall = id.index_;
   EngineState& s = impl_->s;
   const PreparedWall& w = checked_wall(s, wall, "set_wall_radial_velocity");
   if (!w.is_cylinder() && radial_velocity_m_s != 0.0)
@@ -83,7 +85,8 @@ void Engine::set_wall_radial_velocity(std::size_t wall, double radial_velocity_m
   s.walls[wall].set_radial_velocity(radial_velocity_m_s);
 }
 
-Vec3 Engine::wall_force(std::size_t wall) const {
+Vec3 Engine::wall_force(WallId id) const {
+  const std::size_t wall = id.index_;
   const EngineState& s = impl_->s;
   checked_wall(s, wall, "wall_force");
   Vec3 f = Vec3::Zero();
@@ -92,7 +95,8 @@ Vec3 Engine::wall_force(std::size_t wall) const {
   return f;
 }
 
-double Engine::wall_radial_force(std::size_t wall) const {
+double Engine::wall_radial_force(WallId id) const {
+  const std::size_t wall = id.index_;
   const EngineState& s = impl_->s;
   const PreparedWall& w = checked_wall(s, wall, "wall_radial_force");
   if (!w.is_cylinder()) return 0.0;
@@ -110,7 +114,8 @@ double Engine::wall_radial_force(std::size_t wall) const {
   return sum;
 }
 
-std::size_t Engine::wall_contact_count(std::size_t wall) const {
+std::size_t Engine::wall_contact_count(WallId id) const {
+  const std::size_t wall = id.index_;
   const EngineState& s = impl_->s;
   checked_wall(s, wall, "wall_contact_count");
   std::size_t n = 0;
@@ -119,11 +124,13 @@ std::size_t Engine::wall_contact_count(std::size_t wall) const {
   return n;
 }
 
-Vec3 Engine::wall_point(std::size_t wall) const {
+Vec3 Engine::wall_point(WallId id) const {
+  const std::size_t wall = id.index_;
   return checked_wall(impl_->s, wall, "wall_point").plane_point();
 }
 
-double Engine::wall_radius(std::size_t wall) const {
+double Engine::wall_radius(WallId id) const {
+  const std::size_t wall = id.index_;
   return checked_wall(impl_->s, wall, "wall_radius").cylinder_radius();
 }
 

@@ -76,7 +76,12 @@ PreparedWall::PreparedWall(const WallSpec& spec, std::size_t index, io::Problems
     normal_ = Vec3::UnitZ();
     point_ = Vec3(0.0, 0.0, floor_.z);
     for (std::size_t k = 0; k < floor_.holes.size(); ++k) {
-      const FloorHole& h = floor_.holes[k];
+      FloorHole& h = floor_.holes[k];
+      if (h.name.empty()) h.name = fmt::format("hole{}", k);
+      for (std::size_t j = 0; j < k; ++j)
+        if (floor_.holes[j].name == h.name)
+          problems.add(fmt::format("{}.holes[{}]: name \"{}\" is taken by holes[{}]; names must be "
+                                   "unique in a floor", where, k, h.name, j));
       if (h.circle ? !(h.radius > 0.0) : h.polygon.size() < 3)
         problems.add(fmt::format("{}.holes[{}] needs a positive radius or at least 3 points", where, k));
     }
@@ -150,6 +155,18 @@ std::vector<Vec3> PreparedWall::extent_points() const {
     }
   }
   return {};
+}
+
+std::optional<std::size_t> PreparedWall::hole_index(std::string_view name) const {
+  for (std::size_t k = 0; k < floor_.holes.size(); ++k)
+    if (floor_.holes[k].name == name) return k;
+  return std::nullopt;
+}
+
+std::vector<std::string> PreparedWall::hole_names() const {
+  std::vector<std::string> names;
+  for (const FloorHole& h : floor_.holes) names.push_back(h.name);
+  return names;
 }
 
 void PreparedWall::set_hole_open(std::size_t hole, bool open) {

@@ -16,4 +16,3 @@ silosense_test(apps_simulate_resume_test SOURCES test_simulate_resume.cpp
 if(TARGET apps_simulate_resume_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(apps_simulate_resume_test silosense)
 endif()
-include(${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cmake)

@@ -153,7 +153,7 @@ TEST(SimulateResume, BadResumesAreInputErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--checkpoint-every"), std::string::npos) << r.err;
 
-  const auto generic = std::string(SILOSENSE_SOURCE_DIR) + "/tests/dem/data/drop_test.toml";
+  const auto generic = std::string(SILOSENSE_SOURCE_DIR) + "/tests/scenario/data/drop_test.toml";
   r = run_silosense(fmt::format("simulate {} -o {} --checkpoint-every 5", quoted(generic),
                                 quoted(temp_path("g.h5"))));
   EXPECT_EQ(r.code, 2);

@@ -6,12 +6,6 @@ silosense_test(dem_hertz_tests SOURCES hertz_chung_ooi_test.cpp LIBS silosense::
 silosense_test(dem_rolling_tests SOURCES rolling_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_bond_tests SOURCES bond_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_many_body_tests SOURCES many_body_test.cpp LIBS silosense::dem LABEL verification)
-include(${CMAKE_CURRENT_SOURCE_DIR}/silo.cmake)
-silosense_test(dem_scenario_tests SOURCES scenario_drop_test.cpp LIBS silosense::dem silosense::io LABEL verification)
-if(TARGET dem_scenario_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
-  target_compile_definitions(dem_scenario_tests PRIVATE DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-endif()
-include(${CMAKE_CURRENT_SOURCE_DIR}/triaxial.cmake)
 # White-box: the spatial re-sort is internal to dem/ (dem/src/neighbor_list.h).
 silosense_test(dem_cell_order_tests SOURCES cell_order_test.cpp LIBS silosense::dem LABEL unit)
 target_include_directories(dem_cell_order_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)

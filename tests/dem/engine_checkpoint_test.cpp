@@ -72,16 +72,16 @@ void expect_identical(const Engine& a, const Engine& b) {
   EXPECT_EQ(a.step_index(), b.step_index());
   EXPECT_EQ(a.removed_mass_kg(), b.removed_mass_kg());
   EXPECT_EQ(a.energy().total_j(), b.energy().total_j());
-  EXPECT_EQ(a.wall_radius(0), b.wall_radius(0));
-  EXPECT_EQ(a.wall_radial_force(0), b.wall_radial_force(0));
+  EXPECT_EQ(a.wall_radius(a.wall("wall")), b.wall_radius(b.wall("wall")));
+  EXPECT_EQ(a.wall_radial_force(a.wall("wall")), b.wall_radial_force(b.wall("wall")));
 }
 
 TEST(EngineCheckpoint, RestoredEngineContinuesBitForBit) {
   Engine a(bin(1));
   run_for(a, 0.19);  // the grains land and pack
-  a.set_floor_hole_open(1, 0, true);
+  a.set_hole_open(a.wall("floor"), "hole0", true);
   a.set_local_damping(0.0);
-  a.set_wall_radial_velocity(0, 0.01);  // a moving wall's position and travel go along too
+  a.set_wall_radial_velocity(a.wall("wall"), 0.01);  // a moving wall's position and travel go along too
   run_for(a, 0.011);
   ASSERT_GT(a.neighbor_rebuilds(), 8u);  // at least one re-sort (every 8 rebuilds) behind us
   ASSERT_GT(a.contact_count(), 500u);    // sliding and rolling springs in the slots

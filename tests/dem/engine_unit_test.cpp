@@ -159,10 +159,10 @@ TEST(Walls, RemovalAtTimeReleasesParticles) {
   spec.run.time_step_s = 1e-5;
   Engine e(spec);
   e.advance(0.049);
-  EXPECT_TRUE(e.wall_active(0));
+  EXPECT_TRUE(e.wall_active(e.wall("floor")));
   EXPECT_NEAR(e.particles().position[0].z(), 0.01, 1e-4);
   e.advance(0.051);
-  EXPECT_FALSE(e.wall_active(0));
+  EXPECT_FALSE(e.wall_active(e.wall("floor")));
   // Free fall from rest for 0.05 s: v = -g t, z drops by g t^2 / 2 = 12.3 mm.
   EXPECT_NEAR(e.particles().velocity[0].z(), -9.81 * 0.05, 2e-3);
   EXPECT_NEAR(e.particles().position[0].z(), 0.01 - 0.5 * 9.81 * 0.05 * 0.05, 2e-4);
@@ -170,9 +170,35 @@ TEST(Walls, RemovalAtTimeReleasesParticles) {
 
 TEST(Walls, RemoveByName) {
   Engine e(one_sphere_on_floor());
-  e.remove_wall("floor");
-  EXPECT_FALSE(e.wall_active(0));
-  EXPECT_THROW(e.remove_wall("roof"), io::InputError);
+  e.remove_wall(e.wall("floor"));
+  EXPECT_FALSE(e.wall_active(e.wall("floor")));
+  EXPECT_THROW(e.wall("roof"), io::InputError);
+}
+
+// Gates are holes named in their floor; an unknown name is refused with the names there are.
+TEST(Walls, HolesOpenByName) {
+  SystemSpec spec = one_sphere_on_floor();
+  FloorWall floor;
+  FloorHole left, right;
+  left.name = "left";
+  left.circle = right.circle = true;
+  left.radius = right.radius = 0.02;
+  left.center_x = -0.5;
+  right.center_x = 0.5;  // right has no name: it is "hole1"
+  floor.holes = {left, right};
+  spec.walls.push_back({"grid", floor, spec.walls[0].material, std::nullopt});
+  Engine e(spec);
+  EXPECT_NO_THROW(e.set_hole_open(e.wall("grid"), "left", true));
+  EXPECT_NO_THROW(e.set_hole_open(e.wall("grid"), "hole1", true));
+  try {
+    e.set_hole_open(e.wall("grid"), "centre", true);
+    FAIL() << "an unknown hole was accepted";
+  } catch (const io::InputError& err) {
+    EXPECT_THAT(err.what(), ::testing::HasSubstr("left, hole1"));
+  }
+  floor.holes[1].name = "left";
+  spec.walls.back().geometry = floor;
+  EXPECT_THROW(Engine{spec}, io::InputError);  // two holes of one name
 }
 
 TEST(Walls, PolygonAndCylinderHoldASphere) {

@@ -1,12 +1,12 @@
-# The report of issue 7 (library silosense_report, apps/CMakeLists.txt) without the rest of the CLI.
-set(report_libs silosense_report)
+# The report library, and the report command compiled from apps/src without the rest of the CLI.
+set(report_libs silosense::report)
 
 silosense_test(report_unit_tests
   SOURCES test_report_units.cpp
   LIBS ${report_libs}
   LABEL unit)
 if(TARGET report_unit_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
-  target_include_directories(report_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/src)
+  target_include_directories(report_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/report/src)
 endif()
 
 # One program, so the synthetic runs, the search and the report are built once for all its tests.

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "report/report.h"
+#include "silosense/report/report.h"
 #include "silosense/io/version.h"
 #include "silosense/optimize/layout_file.h"
 #include "silosense/optimize/run_settings.h"

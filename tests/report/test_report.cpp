@@ -10,7 +10,7 @@
 #include <regex>
 #include <sstream>
 
-#include "report/report.h"
+#include "silosense/report/report.h"
 #include "report_fixture.h"
 
 namespace silosense::report {

@@ -7,11 +7,11 @@
 #include <cstdlib>
 #include <numbers>
 
-#include "report/beverloo.h"
-#include "report/document.h"
-#include "report/layouts_file_stats.h"
-#include "report/report.h"
-#include "report/table.h"
+#include "silosense/report/beverloo.h"
+#include "document.h"
+#include "layouts_file_stats.h"
+#include "silosense/report/report.h"
+#include "table.h"
 
 namespace silosense::report {
 namespace {

@@ -30,6 +30,14 @@ struct EnergyBudget {
   double total_j() const { return kinetic_j + elastic_j + gravitational_j; }
 };
 
+// A wall of one engine, found by name (Engine::wall). Only the engine reads its index.
+class WallId {
+ private:
+  friend class Engine;
+  explicit WallId(std::size_t index) : index_(index) {}
+  std::size_t index_;
+};
+
 class Engine {
  public:
   // Validates everything (materials for the chosen model, walls, time step) and throws
@@ -49,7 +57,6 @@ class Engine {
   std::int64_t step_index() const;
   double time_step_s() const;
   double critical_time_step_s() const;
-  const RunSettings& settings() const;
   const ParticleStore& particles() const;
   std::size_t particle_count() const;
   void set_threads(int threads);
@@ -69,30 +76,31 @@ class Engine {
   void add_particles(const std::vector<ParticleSpec>& particles);
   // PFC local damping coefficient in [0, 1): on while settling, off during discharge.
   void set_local_damping(double alpha);
-  // Opens or closes hole `hole` of the floor wall `wall` (a silo gate).
-  void set_floor_hole_open(std::size_t wall, std::size_t hole, bool open);
+  // Walls by the name their WallSpec gave them: a driver looks a wall up once and addresses it
+  // by the handle, so the order the walls were added in cannot pick the wrong one. Throws
+  // io::InputError listing the walls when none has that name.
+  WallId wall(std::string_view name) const;
+  // Opens or closes the hole named `hole` (a silo gate, FloorHole::name) of the floor `floor`.
+  void set_hole_open(WallId floor, std::string_view hole, bool open);
 
   // Moving walls (engine_walls_motion.cpp; triaxial tests): a plane or cylinder wall translates
   // at `velocity_m_s`, a cylinder's radius changes at `radial_velocity_m_s` (> 0 widens).
   // Contacts see the wall's surface velocity; lists are rebuilt as the wall travels.
-  void set_wall_velocity(std::size_t wall, const Vec3& velocity_m_s);
-  void set_wall_radial_velocity(std::size_t wall, double radial_velocity_m_s);
+  void set_wall_velocity(WallId wall, const Vec3& velocity_m_s);
+  void set_wall_radial_velocity(WallId wall, double radial_velocity_m_s);
   // Total force the particles exert on a wall [N], summed in store order (thread-independent);
   // for a cylinder, the sum of its outward radial components; and the touching contacts.
-  Vec3 wall_force(std::size_t wall) const;
-  double wall_radial_force(std::size_t wall) const;
-  std::size_t wall_contact_count(std::size_t wall) const;
+  Vec3 wall_force(WallId wall) const;
+  double wall_radial_force(WallId wall) const;
+  std::size_t wall_contact_count(WallId wall) const;
   // Current geometry of a moving wall: a plane's point, a cylinder's radius.
-  Vec3 wall_point(std::size_t wall) const;
-  double wall_radius(std::size_t wall) const;
+  Vec3 wall_point(WallId wall) const;
+  double wall_radius(WallId wall) const;
 
-  std::size_t wall_count() const;
-  bool wall_active(std::size_t index) const;
-  void remove_wall(std::size_t index);
-  void remove_wall(std::string_view name);
+  bool wall_active(WallId wall) const;
+  void remove_wall(WallId wall);
 
   EnergyBudget energy() const;
-  double max_unbalanced_force() const;
   double max_contact_force() const;
   // Max unbalanced force / max contact force; +inf while nothing touches.
   double mechanical_ratio() const;
@@ -108,8 +116,6 @@ class Engine {
 
   io::Frame frame() const;
   io::HistorySample history_sample() const;
-  // Throws io::RuntimeFailure when any guard fails (non-finite state, overlap, escape, energy).
-  void check_guards() const;
 
   // Checkpoints: the whole dynamic state (particles in store order, neighbour lists with their
   // reference positions, contact slots and history, wall and gate states, clock, guard
@@ -120,6 +126,10 @@ class Engine {
   static Engine restore(SystemSpec spec, const io::Checkpoint& in, const std::string& prefix);
 
  private:
+  // Throws io::RuntimeFailure when any guard fails (non-finite state, overlap, escape, energy).
+  void check_guards() const;
+  double max_unbalanced_force() const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

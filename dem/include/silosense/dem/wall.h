@@ -7,6 +7,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -36,6 +37,7 @@ struct CylinderWall {
 // rather than pieces tiled around the gates: tiles share edges, and a grain on a seam would feel
 // both. Touched from both sides (a thin plate).
 struct FloorHole {
+  std::string name;  // unique in its floor; empty: "hole<k>", k its place in the list from 0
   bool circle = false;
   std::vector<std::array<double, 2>> polygon;  // convex, counter-clockwise (x, y)
   double center_x = 0.0;                       // circle
@@ -78,6 +80,10 @@ class PreparedWall {
   // neighbour lists built before stay valid.
   void set_hole_open(std::size_t hole, bool open);
   std::size_t hole_count() const { return floor_.holes.size(); }
+  // The hole called `name`, or nullopt.
+  std::optional<std::size_t> hole_index(std::string_view name) const;
+  // The holes' names, in list order.
+  std::vector<std::string> hole_names() const;
   bool hole_open(std::size_t hole) const { return hole_open_[hole] != 0; }
 
   // Motion (engine_walls_motion.cpp): a plane or cylinder translates at `velocity`; a cylinder's

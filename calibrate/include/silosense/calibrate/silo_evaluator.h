@@ -1,0 +1,29 @@
+#pragma once
+// One calibration evaluation: the silo scenario with the parameters substituted, run by
+// scenario::run_silo into a snapshot file, and measured against the target.
+#include <string>
+#include <vector>
+
+#include "silosense/calibrate/calibrator.h"
+#include "silosense/scenario/silo_run.h"
+
+namespace silosense::calibrate {
+
+// The scenario with `values` (in the order of spec.parameters) written into its materials, and
+// snapshot times added for a surface-level target.
+scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec, const std::vector<double>& values);
+
+class SiloEvaluator {
+ public:
+  // Runs go to RUNS_DIR/eval_NNN.h5, removed after measuring unless `keep_runs`.
+  SiloEvaluator(const CalibrationSpec& spec, std::string runs_dir, int threads, bool keep_runs);
+  Evaluation operator()(int index, const std::vector<double>& values) const;
+
+ private:
+  const CalibrationSpec& spec_;
+  std::string runs_dir_;
+  int threads_;
+  bool keep_runs_;
+};
+
+}  // namespace silosense::calibrate

@@ -1,0 +1,185 @@
+#include "silosense/report/report.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "document.h"
+#include "figures.h"
+#include "report_data.h"
+#include "report_tables.h"
+#include "report_text.h"
+#include "silosense/io/version.h"
+
+namespace silosense::report {
+namespace fs = std::filesystem;
+namespace {
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw io::RuntimeFailure(fmt::format("report: cannot write {}", path.string()));
+}
+
+// Renders figures and writes tables as they are added, so the document and the files agree.
+class Builder {
+ public:
+  Builder(const ReportOptions& o, ReportSummary& summary)
+      : options_(o), summary_(summary), gnuplot_(find_gnuplot()), dir_(o.out_dir) {
+    fs::create_directories(dir_ / "plots");
+    fs::create_directories(dir_ / "tables");
+  }
+  Document& doc() { return doc_; }
+  void figure(const std::optional<Figure>& f) {
+    if (!f) return;
+    if (options_.progress) options_.progress(fmt::format("figure {}", f->id));
+    const std::string png = render_figure(gnuplot_, (dir_ / "plots").string(), *f);
+    summary_.figures.push_back(fs::absolute(png).string());
+    doc_.figure(*f, png);
+  }
+  void table(const std::optional<Table>& t) {
+    if (!t) return;
+    const fs::path csv = dir_ / "tables" / (t->id + ".csv");
+    write_file(csv, t->to_csv());
+    write_file(dir_ / "tables" / (t->id + ".json"), t->to_json());
+    summary_.tables.push_back(fs::absolute(csv).string());
+    doc_.table(*t);
+  }
+
+ private:
+  const ReportOptions& options_;
+  ReportSummary& summary_;
+  std::string gnuplot_;
+  fs::path dir_;
+  Document doc_;
+};
+
+void method_section(Document& doc, const ReportData& d, const ReportOptions& o) {
+  doc.heading(2, "Method", "method");
+  doc.bullets({
+      "**Reference volume**: the TIN integral of the bed top inside the wall (the envelope of the grains, what an "
+      "ideal dense scanner sees), computed by `silosense volume` for every snapshot.",
+      fmt::format("**Estimated volume**: {} from the readings of the layout's sensors; sensor model {}{}.",
+                  estimator_label(d.estimator), o.settings.sensor,
+                  o.settings.noise_sigma_m > 0 || o.settings.noise_bias_m != 0
+                      ? fmt::format(" with noise sigma {} m and bias {} m", o.settings.noise_sigma_m, o.settings.noise_bias_m)
+                      : " without noise"),
+      "**Error** of a snapshot: e = (V_est - V_ref) / V_ref, relative to the volume in the silo; snapshots below "
+      "0.1 % of capacity are left out of the statistics.",
+      fmt::format("**Objective**: the {} of e over the snapshots, as `silosense optimize` minimises it.", aggregate_label(d.aggregate)),
+      fmt::format("**Thesis layouts**: 18 points on two equal-area rings (6 at r/R = 0.41, 12 at r/R = 0.82), 3 points "
+                  "at 1/6 D from the wall (r = 2R/3) 120 deg apart, the 1/6 D pair at 0 and 180 deg; the thesis did "
+                  "not print its lid coordinates, so these are silosense's documented patterns. Its 2 and 1 random "
+                  "points are the first seeded draw (seed {}) of a uniform-in-area placement.", o.settings.seed),
+      fmt::format("**Random placements**: {} layouts per sensor count, uniform in area over the lid, seeded.", o.random_draws),
+      "**Why 1/6 D**: for an axisymmetric cone h(r) = h0 + s r the area-mean height equals h(2R/3), the height at "
+      "D/6 from the wall, for any slope; side discharge breaks the symmetry.",
+  });
+  doc.paragraph("**Beverloo estimate** of the discharge rate, drawn on each discharge curve:");
+  doc.code(fmt::format("W = C rho_b sqrt(g) (D_h - k d)^(5/2)     C = {}, k = {}, g = {} m/s^2\n"
+                       "rho_b: bulk density of the settled bed = mass inside / reference volume of the first snapshot\n"
+                       "D_h:   hydraulic diameter of the gate, 4 A / P (a circle: its diameter)\n"
+                       "d:     mean grain diameter of the first snapshot",
+                       o.beverloo.c, o.beverloo.k, kGravity_m_s2));
+}
+
+}  // namespace
+
+io::Problems ReportOptions::check() const {
+  io::Problems p;
+  if (inputs.empty()) p.add("report: no input files: give run files (RUN.h5) or surface files (SURFACES.h5)");
+  for (const auto& f : inputs)
+    if (!fs::exists(f)) p.add(fmt::format("report: input {} does not exist", f));
+  if (layouts_json && !fs::exists(*layouts_json)) p.add(fmt::format("--layouts {} does not exist", *layouts_json));
+  if (out_dir.empty()) p.add("-o: give the output folder");
+  if (random_draws < 0) p.add(fmt::format("--random-draws {} must be >= 0", random_draws));
+  if (max_map_snapshots < 1) p.add(fmt::format("--maps {} must be >= 1", max_map_snapshots));
+  if (max_section_snapshots < 1) p.add(fmt::format("--sections {} must be >= 1", max_section_snapshots));
+  if (!(beverloo.c > 0.0)) p.add(fmt::format("--beverloo-c {} must be > 0", beverloo.c));
+  if (!(beverloo.k >= 0.0)) p.add(fmt::format("--beverloo-k {} must be >= 0", beverloo.k));
+  optimize::RunSettings s = settings;
+  s.train_files = inputs.empty() ? std::vector<std::string>{"-"} : inputs;  // checked above
+  p.append(s.check());
+  return p;
+}
+
+ReportSummary write_report(const ReportOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.check().throw_if_any();
+  ReportSummary summary;
+  summary.out_dir = fs::absolute(options.out_dir).string();
+  Builder b(options, summary);  // finds gnuplot before the slow part
+  const ReportData d = build_report_data(options);
+  summary.scenarios = d.scenarios.size();
+  summary.snapshots = d.snapshot_count();
+  const SummaryText text = summary_text(d);
+  summary.headline = text.headline;
+  summary.recommended_layout = text.recommended_layout;
+  summary.recommended_sensors = text.recommended_sensors;
+  summary.recommended_error = text.recommended_error;
+  summary.one_sixth_d_error = text.one_sixth_d_error;
+
+  Document& doc = b.doc();
+  doc.heading(2, "Summary", "summary");
+  doc.callout(text.headline, text.points);
+  doc.heading(2, "Scenarios", "scenarios");
+  doc.paragraph(fmt::format("{} scenario(s), {} snapshots in all, silo radius R = {:.3f} m, capacity {:.3f} m^3.",
+                            d.scenarios.size(), d.snapshot_count(), d.silo_radius_m, d.capacity_m3));
+  b.table(scenario_table(d));
+  for (std::size_t i = 0; i < d.scenarios.size(); ++i) {
+    const ScenarioData& s = d.scenarios[i];
+    doc.heading(2, "Scenario " + s.name, fmt::format("scenario-{}", i + 1));
+    doc.paragraph(fmt::format("From `{}`: {} snapshots from t = {:.2f} s to {:.2f} s; gate: {}.", s.source,
+                              s.fields.size(), s.fields.front().time_s, s.fields.back().time_s, s.gate_text));
+    b.figure(discharge_figure(d, s, i));
+    b.figure(height_map_figure(d, s, i, options.max_map_snapshots));
+    b.figure(section_figure(d, s, i, options.max_section_snapshots));
+    b.figure(volume_figure(d, s, i));
+    b.table(volume_table(d, s, i));
+    b.table(levels_table(d, s, i, 8));
+  }
+  doc.heading(2, "Sensor count", "sensor-count");
+  b.figure(sensor_count_figure(d));
+  b.table(sensor_count_table(d));
+  doc.heading(2, "Random placements", "random");
+  b.figure(random_figure(d));
+  b.table(random_table(d));
+  doc.heading(2, "Train and test", "train-test");
+  if (!options.layouts_json) {
+    doc.paragraph("No layouts.json was given (`--layouts`), so there are no optimal layouts and no training or "
+                  "held-out errors to compare. Run `silosense optimize ... --test RUN.h5 -o layouts.json` and pass it.");
+  } else {
+    const auto fig = train_test_figure(d);
+    if (!fig) doc.paragraph("layouts.json records no training or held-out errors for its layouts.");
+    b.figure(fig);
+    b.table(train_test_table(d));
+  }
+  doc.heading(2, "All layouts", "layouts");
+  b.table(layout_error_table(d));
+  b.table(positions_table(d));
+  method_section(doc, d, options);
+
+  const std::string subtitle = fmt::format("{} · {} scenario(s), {} snapshots · estimator {} · objective {} · sensor {}",
+                                           io::version_string(), d.scenarios.size(), d.snapshot_count(), d.estimator,
+                                           d.aggregate, options.settings.sensor);
+  const fs::path dir(options.out_dir);
+  write_file(dir / "index.html", doc.html(options.title, subtitle));
+  write_file(dir / "report.md", doc.markdown(options.title, subtitle));
+  summary.index_html = fs::absolute(dir / "index.html").string();
+  summary.report_md = fs::absolute(dir / "report.md").string();
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_file(dir / "summary.json",
+             fmt::format("{{\n  \"tool_version\": {},\n  \"headline\": {},\n  \"recommended_layout\": {},\n"
+                         "  \"recommended_sensors\": {},\n  \"recommended_error\": {},\n  \"one_sixth_d_error\": {},\n"
+                         "  \"objective\": {},\n  \"estimator\": {},\n  \"scenarios\": {},\n  \"snapshots\": {}\n}}\n",
+                         json_quote(io::version_string()), json_quote(summary.headline),
+                         json_quote(summary.recommended_layout), summary.recommended_sensors,
+                         json_number(summary.recommended_error), json_number(summary.one_sixth_d_error),
+                         json_quote(d.aggregate), json_quote(d.estimator), summary.scenarios, summary.snapshots));
+  return summary;
+}
+
+}  // namespace silosense::report

@@ -1,0 +1,95 @@
+#include "silo_fill.h"
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <unordered_map>
+
+namespace silosense::scenario {
+
+double mean_sphere_volume(double a, double b) {
+  const double r3 = b > a ? (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a)) : a * a * a;
+  return 4.0 / 3.0 * std::numbers::pi * r3;
+}
+
+std::size_t grains_for_fill(double R, double h, double porosity, double rmin, double rmax) {
+  const double solid = (1.0 - porosity) * std::numbers::pi * R * R * h;
+  return static_cast<std::size_t>(std::llround(solid / mean_sphere_volume(rmin, rmax)));
+}
+
+namespace {
+// Uniform hash grid over sphere centres; cells of the largest diameter, so overlaps are found
+// in the 27 cells around a point.
+class SphereGrid {
+ public:
+  explicit SphereGrid(double cell) : cell_(cell) {}
+  void insert(const PlacedSphere& s) {
+    cells_[key(s.position)].push_back(spheres_.size());
+    spheres_.push_back(s);
+  }
+  bool overlaps(const dem::Vec3& x, double r) const {
+    const auto c = coords(x);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = cells_.find(pack(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == cells_.end()) continue;
+          for (std::size_t k : it->second) {
+            const auto& s = spheres_[k];
+            const double d = r + s.radius;
+            if ((s.position - x).squaredNorm() < d * d) return true;
+          }
+        }
+    return false;
+  }
+
+ private:
+  std::array<std::int64_t, 3> coords(const dem::Vec3& x) const {
+    return {static_cast<std::int64_t>(std::floor(x.x() / cell_)),
+            static_cast<std::int64_t>(std::floor(x.y() / cell_)),
+            static_cast<std::int64_t>(std::floor(x.z() / cell_))};
+  }
+  static std::uint64_t pack(std::int64_t i, std::int64_t j, std::int64_t k) {
+    constexpr std::int64_t kOff = 1 << 20;
+    return (static_cast<std::uint64_t>(i + kOff) << 42) |
+           (static_cast<std::uint64_t>(j + kOff) << 21) | static_cast<std::uint64_t>(k + kOff);
+  }
+  std::uint64_t key(const dem::Vec3& x) const {
+    const auto c = coords(x);
+    return pack(c[0], c[1], c[2]);
+  }
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
+  std::vector<PlacedSphere> spheres_;
+};
+}  // namespace
+
+std::vector<PlacedSphere> place_random_in_cylinder(double R, double z_min, double z_max,
+                                                   const std::vector<double>& radii,
+                                                   const std::vector<PlacedSphere>& existing,
+                                                   Rng& rng, int attempts_per_sphere) {
+  double rmax = 0.0;
+  for (double r : radii) rmax = std::max(rmax, r);
+  for (const auto& s : existing) rmax = std::max(rmax, s.radius);
+  SphereGrid grid(2.0 * rmax);
+  for (const auto& s : existing) grid.insert(s);
+  std::vector<PlacedSphere> placed;
+  placed.reserve(radii.size());
+  for (double r : radii) {
+    const double reach = R - r;
+    if (reach <= 0.0 || z_max - z_min <= 2.0 * r) continue;
+    for (int attempt = 0; attempt < attempts_per_sphere; ++attempt) {
+      // Uniform in the disk by rejection from its bounding square (no sqrt bias).
+      const double x = rng.uniform(-reach, reach), y = rng.uniform(-reach, reach);
+      if (x * x + y * y > reach * reach) continue;
+      const dem::Vec3 p(x, y, rng.uniform(z_min + r, z_max - r));
+      if (grid.overlaps(p, r)) continue;
+      placed.push_back({p, r});
+      grid.insert(placed.back());
+      break;
+    }
+  }
+  return placed;
+}
+
+}  // namespace silosense::scenario

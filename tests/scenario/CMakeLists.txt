@@ -1,0 +1,18 @@
+# Scenario drivers: the generic drop test, silo validation and small runs, the triaxial cell.
+silosense_test(scenario_drop_tests SOURCES scenario_drop_test.cpp LIBS silosense::scenario
+               LABEL verification)
+if(TARGET scenario_drop_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_compile_definitions(scenario_drop_tests PRIVATE DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endif()
+silosense_test(scenario_silo_spec_tests SOURCES test_silo_spec.cpp LIBS silosense::scenario
+               LABEL unit)
+silosense_test(scenario_silo_run_tests SOURCES test_silo_run.cpp LIBS silosense::scenario
+               LABEL regression TIMEOUT 900)
+# Validation against published figures (docs/validation.md): angle of repose of a corn heap.
+silosense_test(scenario_repose_tests SOURCES test_repose.cpp
+               LIBS silosense::scenario silosense::surface LABEL verification TIMEOUT 900)
+# Triaxial cell: the lattice modulus and the confining-stress servo.
+silosense_test(scenario_triaxial_tests SOURCES test_triaxial.cpp LIBS silosense::scenario
+               LABEL verification TIMEOUT 300)
+silosense_test(scenario_triaxial_spec_tests SOURCES test_triaxial_spec.cpp
+               LIBS silosense::scenario LABEL unit)

@@ -1,0 +1,74 @@
+// The drop test of issue 3 as a generic scenario file, run through run_scenario into a snapshot
+// file and read back: the rebound speed stored in the last frame against the analytic
+// restitution of the linear model, within 1 %.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "silosense/scenario/scenario.h"
+#include "silosense/io/snapshot_file.h"
+
+namespace silosense::scenario {
+using namespace silosense::dem;
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs the scenario text and returns the rebound speed over the impact speed, from the file.
+// `tag` keeps the output file of each test its own (ctest runs them side by side).
+double rebound_ratio(const std::string& text, const std::string& name, const std::string& tag) {
+  const Scenario scenario = parse_scenario(text, name);
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("silosense_" + scenario.name + "_" + tag + ".h5"))
+          .string();
+  {
+    io::SnapshotWriter writer(out, scenario_run_info(scenario));
+    run_scenario(scenario, writer);
+  }
+  io::SnapshotReader reader(out);
+  EXPECT_GE(reader.frame_count(), 2u);
+  const io::Frame first = reader.frame(0);
+  const io::Frame last = reader.frame(reader.frame_count() - 1);
+  EXPECT_NEAR(last.time_s, 0.003, 1e-9);
+  EXPECT_FALSE(reader.history().empty());
+  std::filesystem::remove(out);
+  std::filesystem::remove(io::xdmf_path_for(out));
+  return last.velocity[0][2] / -first.velocity[0][2];
+}
+
+const double kBeta = 0.3;
+
+// Reference: e = exp(-pi z / sqrt(1 - z^2)) with tension allowed (the file's setting).
+TEST(ScenarioDrop, ReboundSpeedInSnapshotMatchesRestitution) {
+  const std::string path = std::string(DEM_TEST_DATA) + "/drop_test.toml";
+  const double ratio = rebound_ratio(read_text(path), path, "tension");
+  const double ref = std::exp(-std::numbers::pi * kBeta / std::sqrt(1.0 - kBeta * kBeta));
+  std::printf("[ measured ] drop test rebound/impact %.6g (reference %.6g)\n", ratio, ref);
+  EXPECT_NEAR(ratio / ref, 1.0, 0.01);
+}
+
+// The same file with the default clamped normal force: the analytic clamped restitution
+// (linear_contact_test.cpp) for z = 0.3 is 0.4510 > 0.3723, since the dashpot never pulls.
+TEST(ScenarioDrop, ClampedDefaultGivesTheClampedRestitution) {
+  const std::string path = std::string(DEM_TEST_DATA) + "/drop_test.toml";
+  std::string text = read_text(path);
+  text.replace(text.find("\nnormal_tension = true"), 22, "\nnormal_tension = false");
+  const double ratio = rebound_ratio(text, path, "clamped");
+  const double w0 = 1.0, a = kBeta, wd = std::sqrt(1.0 - kBeta * kBeta);
+  const double ts = (std::numbers::pi - std::atan2(2.0 * a * wd, w0 * w0 - 2.0 * a * a)) / wd;
+  const double ref = -std::exp(-a * ts) * (std::cos(wd * ts) - a / wd * std::sin(wd * ts));
+  std::printf("[ measured ] clamped drop test rebound/impact %.6g (reference %.6g)\n", ratio, ref);
+  EXPECT_NEAR(ratio / ref, 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace silosense::dem
