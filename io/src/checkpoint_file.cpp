@@ -11,18 +11,27 @@
 
 #include "h5_util.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/version.h"
 
 namespace silosense::io {
 
 namespace {
+// What to do with a checkpoint this build cannot continue from.
+std::string writer_fix(const std::string& tool_version) {
+  return fmt::format("re-run the scenario without --resume, or resume with the silosense that "
+                     "wrote it ({})",
+                     tool_version.empty() ? "its version is not recorded" : tool_version);
+}
+
 template <class T>
-const T& entry(const std::map<std::string, T>& m, const std::string& key, const std::string& file,
+const T& entry(const std::map<std::string, T>& m, const std::string& key, const Checkpoint& c,
                const char* kind) {
   const auto it = m.find(key);
   if (it == m.end())
-    throw InputError(fmt::format("{}: checkpoint entry \"{}\" ({}) is missing; the file is not "
-                                 "a checkpoint of this kind of run or comes from another version",
-                                 file, key, kind));
+    throw InputError(fmt::format("{}: checkpoint entry \"{}\" ({}) is missing, so the file is "
+                                 "not a checkpoint of this kind of run or was written by another "
+                                 "silosense; {}",
+                                 c.source, key, kind, writer_fix(c.tool_version)));
   return it->second;
 }
 
@@ -55,14 +64,14 @@ void sync_file(const std::string& path) {
 
 const std::vector<double>& Checkpoint::reals_of(const std::string& key,
                                                 std::optional<std::size_t> size) const {
-  return sized(entry(reals, key, source, "numbers"), key, size, source);
+  return sized(entry(reals, key, *this, "numbers"), key, size, source);
 }
 const std::vector<std::int64_t>& Checkpoint::ints_of(const std::string& key,
                                                      std::optional<std::size_t> size) const {
-  return sized(entry(ints, key, source, "integers"), key, size, source);
+  return sized(entry(ints, key, *this, "integers"), key, size, source);
 }
 const std::string& Checkpoint::text(const std::string& key) const {
-  return entry(texts, key, source, "text");
+  return entry(texts, key, *this, "text");
 }
 
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
@@ -76,6 +85,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     const hid_t f = file.get();
     h5::write_attr(f, "format", std::string(kCheckpointFormat));
     h5::write_attr(f, "version", static_cast<std::int64_t>(kCheckpointVersion));
+    h5::write_attr(f, "tool_version", version_string());
     auto reals = h5::create_group(f, "reals");
     for (const auto& [key, v] : c.reals) {
       check_key(key);
@@ -115,13 +125,16 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (h5::read_attr_string(f, "format").value_or("") != kCheckpointFormat)
     throw InputError(fmt::format("{}: not a silosense checkpoint (format attribute is not \"{}\")",
                                  path, kCheckpointFormat));
-  const auto version = h5::read_attr_int(f, "version").value_or(-1);
-  if (version != kCheckpointVersion)
-    throw InputError(fmt::format("{}: checkpoint format version {} is not {}, the one this "
-                                 "silosense reads; resume with the version that wrote it",
-                                 path, version, kCheckpointVersion));
   Checkpoint c;
   c.source = path;
+  c.tool_version = h5::read_attr_string(f, "tool_version").value_or("");
+  const auto version = h5::read_attr_int(f, "version");
+  if (version != kCheckpointVersion)
+    throw InputError(
+        fmt::format("{}: checkpoint {}, but this build ({}) reads format version {}; {}", path,
+                    version ? fmt::format("format version {}", *version)
+                            : std::string("without a format version"),
+                    version_string(), kCheckpointVersion, writer_fix(c.tool_version)));
   try {
     auto reals = h5::open_group(f, "reals");
     auto ints = h5::open_group(f, "ints");

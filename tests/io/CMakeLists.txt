@@ -3,3 +3,9 @@ silosense_test(io_toml_reader_test SOURCES test_toml_reader.cpp LIBS silosense::
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dump.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/dump.cmake)
 endif()
+# Checkpoint files; an older format version is written through the HDF5 C API.
+silosense_test(io_checkpoint_file_test SOURCES test_checkpoint_file.cpp
+               LIBS silosense::io ${HDF5_C_LIBRARIES} LABEL unit)
+if(TARGET io_checkpoint_file_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(io_checkpoint_file_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+endif()
