@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-
 #include "silosense/io/checkpoint_file.h"
 #include "silosense/io/errors.h"
 
@@ -12,7 +10,18 @@ namespace {
 
 std::int64_t to_int(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 
-// The history columns, one array each.
+// A count or index; negative only in a damaged file.
+std::size_t count(const io::Checkpoint& c, const std::string& key) {
+  const auto v = c.integer(key);
+  if (v < 0)
+    throw io::InputError(
+        fmt::format("{}: checkpoint entry \"{}\" is negative ({}); the file is "
+                    "damaged",
+                    c.source, key, v));
+  return static_cast<std::size_t>(v);
+}
+
+// The settling history not yet written, one array per column.
 void put_history(io::Checkpoint& c, const std::vector<io::HistorySample>& h) {
   std::vector<double> t, mass, ke, mr, ov;
   std::vector<std::int64_t> step, inside, contacts;
@@ -26,26 +35,26 @@ void put_history(io::Checkpoint& c, const std::vector<io::HistorySample>& h) {
     inside.push_back(s.particles_inside);
     contacts.push_back(s.contacts);
   }
-  c.put("silo.settle_time_s", t);
-  c.put("silo.settle_mass_inside_kg", mass);
-  c.put("silo.settle_kinetic_energy_j", ke);
-  c.put("silo.settle_mechanical_ratio", mr);
-  c.put("silo.settle_max_overlap_ratio", ov);
-  c.put("silo.settle_step", step);
-  c.put("silo.settle_particles_inside", inside);
-  c.put("silo.settle_contacts", contacts);
+  c.put("silo.settle_history.time_s", t);
+  c.put("silo.settle_history.mass_inside_kg", mass);
+  c.put("silo.settle_history.kinetic_energy_j", ke);
+  c.put("silo.settle_history.mechanical_ratio", mr);
+  c.put("silo.settle_history.max_overlap_ratio", ov);
+  c.put("silo.settle_history.step", step);
+  c.put("silo.settle_history.particles_inside", inside);
+  c.put("silo.settle_history.contacts", contacts);
 }
 
 std::vector<io::HistorySample> get_history(const io::Checkpoint& c) {
-  const auto& t = c.reals_of("silo.settle_time_s");
+  const auto& t = c.reals_of("silo.settle_history.time_s");
   const std::size_t n = t.size();
-  const auto& mass = c.reals_of("silo.settle_mass_inside_kg", n);
-  const auto& ke = c.reals_of("silo.settle_kinetic_energy_j", n);
-  const auto& mr = c.reals_of("silo.settle_mechanical_ratio", n);
-  const auto& ov = c.reals_of("silo.settle_max_overlap_ratio", n);
-  const auto& step = c.ints_of("silo.settle_step", n);
-  const auto& inside = c.ints_of("silo.settle_particles_inside", n);
-  const auto& contacts = c.ints_of("silo.settle_contacts", n);
+  const auto& mass = c.reals_of("silo.settle_history.mass_inside_kg", n);
+  const auto& ke = c.reals_of("silo.settle_history.kinetic_energy_j", n);
+  const auto& mr = c.reals_of("silo.settle_history.mechanical_ratio", n);
+  const auto& ov = c.reals_of("silo.settle_history.max_overlap_ratio", n);
+  const auto& step = c.ints_of("silo.settle_history.step", n);
+  const auto& inside = c.ints_of("silo.settle_history.particles_inside", n);
+  const auto& contacts = c.ints_of("silo.settle_history.contacts", n);
   std::vector<io::HistorySample> out(n);
   for (std::size_t i = 0; i < n; ++i)
     out[i] = {t[i], step[i], mass[i], inside[i], ke[i], mr[i], ov[i], contacts[i]};
@@ -54,29 +63,46 @@ std::vector<io::HistorySample> get_history(const io::Checkpoint& c) {
 
 }  // namespace
 
+// Entry names: docs/formats.md, "Checkpoint file".
 void save_driver_state(const SiloDriverState& st, io::Checkpoint& c) {
-  const SiloRunSummary& s = st.summary;
   c.put_int("silo.phase", static_cast<std::int64_t>(st.phase));
-  c.put("silo.rng", std::vector<std::int64_t>{to_int(st.rng[0]), to_int(st.rng[1]),
-                                              to_int(st.rng[2]), to_int(st.rng[3])});
-  c.put("silo.summary_reals",
-        std::vector<double>{s.radius_scale, s.fill_time_s, s.settle_time_s,
-                            s.settled_mechanical_ratio, s.bed_height_m, s.bed_porosity,
-                            s.initial_mass_kg});
-  c.put("silo.summary_ints",
-        std::vector<std::int64_t>{static_cast<std::int64_t>(s.particles_generated),
-                                  s.settle_steps, s.settled ? 1 : 0,
-                                  static_cast<std::int64_t>(s.frames)});
-  c.put("silo.clock",
-        std::vector<double>{st.wall_time_before_s, st.particle_steps, st.t_settle0, st.t_open,
-                            st.removed0, st.t, st.last_exit_t, st.t20, st.t60, st.next_every});
-  c.put("silo.counters",
-        std::vector<std::int64_t>{st.step_settle0, static_cast<std::int64_t>(st.next_time),
-                                  static_cast<std::int64_t>(st.next_fraction),
-                                  static_cast<std::int64_t>(st.frames_in_file),
-                                  static_cast<std::int64_t>(st.history_in_file)});
-  c.put("silo.gates_opened", std::vector<std::int64_t>(st.opened.begin(), st.opened.end()));
+  c.put("silo.rng_state", std::vector<std::int64_t>{to_int(st.rng[0]), to_int(st.rng[1]),
+                                                    to_int(st.rng[2]), to_int(st.rng[3])});
+  c.put_real("silo.wall_time_before_s", st.wall_time_before_s);
+  c.put_real("silo.particle_steps_before", st.particle_steps);
+
+  const SiloRunSummary& s = st.summary;
+  c.put_int("silo.summary.particles_generated", static_cast<std::int64_t>(s.particles_generated));
+  c.put_real("silo.summary.radius_scale", s.radius_scale);
+  c.put_real("silo.summary.fill_time_s", s.fill_time_s);
+  c.put_real("silo.summary.settle_time_s", s.settle_time_s);
+  c.put_int("silo.summary.settle_steps", s.settle_steps);
+  c.put_int("silo.summary.settled", s.settled ? 1 : 0);
+  c.put_real("silo.summary.settled_mechanical_ratio", s.settled_mechanical_ratio);
+  c.put_real("silo.summary.bed_height_m", s.bed_height_m);
+  c.put_real("silo.summary.bed_porosity", s.bed_porosity);
+  c.put_real("silo.summary.initial_mass_kg", s.initial_mass_kg);
+  c.put_int("silo.summary.frames", static_cast<std::int64_t>(s.frames));
+
+  c.put_real("silo.settle.start_time_s", st.t_settle0);
+  c.put_int("silo.settle.start_step", st.step_settle0);
   put_history(c, st.settle_history);
+
+  c.put_real("silo.discharge.start_time_s", st.t_open);
+  c.put_real("silo.discharge.start_removed_mass_kg", st.removed0);
+  c.put_real("silo.discharge.time_s", st.t);
+  c.put_real("silo.discharge.last_exit_time_s", st.last_exit_t);
+  c.put_real("silo.discharge.time_20_percent_s", st.t20);
+  c.put_real("silo.discharge.time_60_percent_s", st.t60);
+  c.put_real("silo.discharge.next_frame_time_s", st.next_every);
+  c.put_int("silo.discharge.snapshot_times_passed", static_cast<std::int64_t>(st.next_time));
+  c.put_int("silo.discharge.snapshot_fractions_passed",
+            static_cast<std::int64_t>(st.next_fraction));
+  c.put("silo.discharge.gates_opened",
+        std::vector<std::int64_t>(st.opened.begin(), st.opened.end()));
+
+  c.put_int("silo.run_file.frames", static_cast<std::int64_t>(st.frames_in_file));
+  c.put_int("silo.run_file.history", static_cast<std::int64_t>(st.history_in_file));
 }
 
 SiloDriverState load_driver_state(const io::Checkpoint& c, std::size_t gates) {
@@ -88,44 +114,42 @@ SiloDriverState load_driver_state(const io::Checkpoint& c, std::size_t gates) {
                                      "file is damaged",
                                      c.source, phase));
   st.phase = static_cast<SiloPhase>(phase);
-  const auto& rng = c.ints_of("silo.rng", 4);
+  const auto& rng = c.ints_of("silo.rng_state", 4);
   for (std::size_t k = 0; k < 4; ++k) st.rng[k] = static_cast<std::uint64_t>(rng[k]);
+  st.wall_time_before_s = c.real("silo.wall_time_before_s");
+  st.particle_steps = c.real("silo.particle_steps_before");
+
   SiloRunSummary& s = st.summary;
-  const auto& sr = c.reals_of("silo.summary_reals", 7);
-  s.radius_scale = sr[0];
-  s.fill_time_s = sr[1];
-  s.settle_time_s = sr[2];
-  s.settled_mechanical_ratio = sr[3];
-  s.bed_height_m = sr[4];
-  s.bed_porosity = sr[5];
-  s.initial_mass_kg = sr[6];
-  const auto& si = c.ints_of("silo.summary_ints", 4);
-  s.particles_generated = static_cast<std::size_t>(si[0]);
-  s.settle_steps = si[1];
-  s.settled = si[2] != 0;
-  s.frames = static_cast<std::size_t>(si[3]);
-  const auto& clock = c.reals_of("silo.clock", 10);
-  st.wall_time_before_s = clock[0];
-  st.particle_steps = clock[1];
-  st.t_settle0 = clock[2];
-  st.t_open = clock[3];
-  st.removed0 = clock[4];
-  st.t = clock[5];
-  st.last_exit_t = clock[6];
-  st.t20 = clock[7];
-  st.t60 = clock[8];
-  st.next_every = clock[9];
-  const auto& n = c.ints_of("silo.counters", 5);
-  if (*std::min_element(n.begin(), n.end()) < 0)
-    throw io::InputError(fmt::format("{}: negative counters; the checkpoint is damaged", c.source));
-  st.step_settle0 = n[0];
-  st.next_time = static_cast<std::size_t>(n[1]);
-  st.next_fraction = static_cast<std::size_t>(n[2]);
-  st.frames_in_file = static_cast<std::size_t>(n[3]);
-  st.history_in_file = static_cast<std::size_t>(n[4]);
-  const auto& opened = c.ints_of("silo.gates_opened", gates);
-  st.opened.assign(opened.begin(), opened.end());
+  s.particles_generated = count(c, "silo.summary.particles_generated");
+  s.radius_scale = c.real("silo.summary.radius_scale");
+  s.fill_time_s = c.real("silo.summary.fill_time_s");
+  s.settle_time_s = c.real("silo.summary.settle_time_s");
+  s.settle_steps = c.integer("silo.summary.settle_steps");
+  s.settled = c.integer("silo.summary.settled") != 0;
+  s.settled_mechanical_ratio = c.real("silo.summary.settled_mechanical_ratio");
+  s.bed_height_m = c.real("silo.summary.bed_height_m");
+  s.bed_porosity = c.real("silo.summary.bed_porosity");
+  s.initial_mass_kg = c.real("silo.summary.initial_mass_kg");
+  s.frames = count(c, "silo.summary.frames");
+
+  st.t_settle0 = c.real("silo.settle.start_time_s");
+  st.step_settle0 = static_cast<std::int64_t>(count(c, "silo.settle.start_step"));
   st.settle_history = get_history(c);
+
+  st.t_open = c.real("silo.discharge.start_time_s");
+  st.removed0 = c.real("silo.discharge.start_removed_mass_kg");
+  st.t = c.real("silo.discharge.time_s");
+  st.last_exit_t = c.real("silo.discharge.last_exit_time_s");
+  st.t20 = c.real("silo.discharge.time_20_percent_s");
+  st.t60 = c.real("silo.discharge.time_60_percent_s");
+  st.next_every = c.real("silo.discharge.next_frame_time_s");
+  st.next_time = count(c, "silo.discharge.snapshot_times_passed");
+  st.next_fraction = count(c, "silo.discharge.snapshot_fractions_passed");
+  const auto& opened = c.ints_of("silo.discharge.gates_opened", gates);
+  st.opened.assign(opened.begin(), opened.end());
+
+  st.frames_in_file = count(c, "silo.run_file.frames");
+  st.history_in_file = count(c, "silo.run_file.history");
   return st;
 }
 

@@ -467,9 +467,11 @@ class SiloDriver {
 
   void resume(const io::Checkpoint& c) {
     if (c.text("run.scenario_text") != s_.text)
-      throw io::InputError(fmt::format("{}: the checkpoint belongs to another scenario text than "
-                                       "\"{}\"'s; resume with the scenario stored in it",
-                                       c.source, s_.name));
+      throw io::InputError(fmt::format(
+          "{}: the checkpoint belongs to another scenario: its scenario \"{}\" differs from "
+          "\"{}\" given to continue it; run the scenario afresh (without --resume), or resume "
+          "with the scenario text the checkpoint holds",
+          c.source, c.text("run.scenario_name"), s_.name));
     st_ = load_driver_state(c, s_.silo.geometry.gates.size());
     rng_.set_state(st_.rng);
     rep_.carry_over(st_.wall_time_before_s, st_.particle_steps);

@@ -53,7 +53,7 @@ std::pair<long, long> checkpoint_progress(const std::string& path) {
   if (!std::filesystem::exists(path)) return {-1, -1};
   try {
     const auto c = io::read_checkpoint(path);
-    return {c.integer("silo.phase"), c.ints_of("silo.counters", 5)[3]};
+    return {c.integer("silo.phase"), c.integer("silo.run_file.frames")};
   } catch (const std::exception&) {
     return {-1, -1};  // renamed away between the two calls
   }

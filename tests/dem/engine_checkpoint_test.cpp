@@ -109,17 +109,33 @@ TEST(EngineCheckpoint, DamagedStateIsAnInputError) {
   c.source = "damaged.ckpt";
 
   io::Checkpoint bad_list = c;
-  bad_list.ints["engine.list_partner"][0] = 1 << 30;
+  bad_list.ints["engine.lists.partner"][0] = 1 << 30;
   EXPECT_THROW(Engine::restore(bin(1), bad_list, "engine"), io::InputError);
 
   io::Checkpoint short_array = c;
-  short_array.reals["engine.velocity"].pop_back();
+  short_array.reals["engine.particles.velocity"].pop_back();
   try {
     Engine::restore(bin(1), short_array, "engine");
     FAIL() << "a short array must be rejected";
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("damaged.ckpt"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("engine.velocity"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("engine.particles.velocity"), std::string::npos)
+        << e.what();
+  }
+
+  // Every scalar is an entry of its own: one removed is named, not read from a neighbour's slot.
+  for (const char* key : {"engine.clock.step", "engine.clock.time_s", "engine.lists.rebuilds",
+                          "engine.wall_0.cylinder_radius_m", "engine.wall_1.holes_open"}) {
+    io::Checkpoint missing = c;
+    ASSERT_EQ(missing.reals.erase(key) + missing.ints.erase(key), 1u) << key;
+    try {
+      Engine::restore(bin(1), missing, "engine");
+      FAIL() << "a checkpoint without " << key << " must be rejected";
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged.ckpt"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(std::string("\"") + key + "\""), std::string::npos)
+          << e.what();
+    }
   }
 
   SystemSpec other = bin(1);

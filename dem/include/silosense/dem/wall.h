@@ -13,6 +13,10 @@
 #include "silosense/dem/types.h"
 #include "silosense/io/errors.h"
 
+namespace silosense::io {
+struct Checkpoint;
+}
+
 namespace silosense::dem {
 
 struct PlaneWall {
@@ -97,10 +101,10 @@ class PreparedWall {
   const Vec3& plane_point() const { return point_; }
   double cylinder_radius() const { return cylinder_.radius; }
   Vec3 cylinder_axis_point() const { return Vec3(cylinder_.center_x, cylinder_.center_y, 0.0); }
-  // Everything motion changes, as numbers, for checkpoints (engine_checkpoint.cpp);
-  // set_motion_state returns false when `state` does not fit this wall.
-  std::vector<double> motion_state() const;
-  bool set_motion_state(const std::vector<double>& state);
+  // Everything motion changes, as checkpoint entries "PREFIX.NAME" (engine_checkpoint.cpp);
+  // restore_motion throws io::InputError naming the entry when one is missing or does not fit.
+  void save_motion(io::Checkpoint& out, const std::string& prefix) const;
+  void restore_motion(const io::Checkpoint& in, const std::string& prefix);
 
  private:
   enum class Kind { kPlane, kPolygon, kCylinder, kFloor };
