@@ -42,6 +42,22 @@ void check_args(SimulateArgs& a) {
     throw io::InputError("--checkpoint needs --checkpoint-every SECONDS");
 }
 
+// A run file overwritten since the checkpoint (by another scenario, or by a generic run) makes
+// the checkpoint stale; say so, naming both files, before the run file is touched.
+void check_run_file(const io::Checkpoint& c, const std::string& run) {
+  const io::SnapshotReader existing(run);
+  if (existing.info().scenario_text == c.text("run.scenario_text")) return;
+  const std::string& name = c.text("run.scenario_name");
+  const std::string& other = existing.info().scenario_name;
+  throw io::InputError(fmt::format(
+      "{}: stale checkpoint: it belongs to scenario \"{}\", but {} holds a run of {}; the "
+      "scenario differs, so it is not the run file this checkpoint belongs to (or it was "
+      "replaced). Run the scenario afresh (without --resume), or give -o the run file the "
+      "checkpoint was written with",
+      c.source, name, run,
+      other == name ? "another text of that scenario" : fmt::format("scenario \"{}\"", other)));
+}
+
 int run_simulate(SimulateArgs a) {
   check_args(a);
   std::optional<io::Checkpoint> resume;
@@ -60,6 +76,7 @@ int run_simulate(SimulateArgs a) {
                                          a.resume, every));
     }
     a.checkpoint = a.resume;
+    check_run_file(*resume, a.output);
   } else {
     const auto doc = io::parse_toml_file(a.scenario);
     if (doc.root.contains("triaxial")) return simulate_triaxial(doc, a.output, a.threads, a.quiet);

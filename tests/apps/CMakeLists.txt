@@ -10,10 +10,12 @@ silosense_test(apps_snapshot_h5py_test SOURCES test_snapshot_h5py.cpp
 if(TARGET apps_snapshot_h5py_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(apps_snapshot_h5py_test silosense)
 endif()
-# Kill-and-resume of a small silo run (SIGKILL, then simulate --resume).
+# Kill-and-resume of a small silo run (SIGKILL, then simulate --resume); an older checkpoint
+# version is written through the HDF5 C API.
 silosense_test(apps_simulate_resume_test SOURCES test_simulate_resume.cpp
-               LIBS silosense::io LABEL regression TIMEOUT 600)
+               LIBS silosense::io ${HDF5_C_LIBRARIES} LABEL regression TIMEOUT 600)
 if(TARGET apps_simulate_resume_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(apps_simulate_resume_test silosense)
+  target_include_directories(apps_simulate_resume_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cmake)

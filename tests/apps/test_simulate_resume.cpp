@@ -1,6 +1,8 @@
 // Kill and resume (issue 4): a silo run killed with SIGKILL and resumed from its checkpoint
 // ends with the same frames and history, bit for bit, as an uninterrupted run; frame numbering
-// and the XDMF series continue. Plus the resume errors a user can make.
+// and the XDMF series continue. Plus the resume errors a user can make, and checkpoints this build
+// must refuse: one with an entry missing, one of an older format version, one gone stale.
+#include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -175,6 +177,88 @@ TEST(SimulateResume, BadResumesAreInputErrors) {
   r = run_silosense(fmt::format("simulate --resume {} -q", quoted(ckpt)));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("not the run file this checkpoint belongs to"), std::string::npos) << r.err;
+}
+
+// Runs `scenario` with checkpoints into `run` and kills it once the checkpoint holds `frames`
+// frames; false when the run ended first.
+bool killed_after_checkpoint(const std::string& scenario, const std::string& run,
+                             const std::string& ckpt, long frames) {
+  std::filesystem::remove(ckpt);
+  const pid_t pid = start_simulate({scenario, "-o", run, "-q", "--threads", "1",
+                                    "--checkpoint-every", "0.05", "--checkpoint", ckpt});
+  while (checkpoint_progress(ckpt).second < frames) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return true;
+}
+
+void expect_refused(const RunResult& r, const std::vector<std::string>& parts) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  for (const auto& p : parts) EXPECT_NE(r.err.find(p), std::string::npos) << p << "\n" << r.err;
+}
+
+TEST(SimulateResume, StaleOrForeignCheckpointsAreInputErrors) {
+  const auto scenario = temp_path("tiny.toml");
+  write_text(scenario, tiny_scenario());
+  const auto run = temp_path("run.h5"), ckpt = temp_path("run.ckpt");
+  ASSERT_TRUE(killed_after_checkpoint(scenario, run, ckpt, 2)) << "the run ended before the kill";
+  const io::Checkpoint good = io::read_checkpoint(ckpt);
+
+  // One entry removed, of the driver and of the engine: named, with the file and the fix. The
+  // refusals come before the run file is cut back, so it stays as the checkpoint left it.
+  for (const std::string key : {"silo.discharge.next_frame_time_s", "engine.clock.step"}) {
+    io::Checkpoint missing = good;
+    ASSERT_EQ(missing.reals.erase(key) + missing.ints.erase(key), 1u) << key;
+    const auto path = temp_path("missing.ckpt");
+    io::write_checkpoint(path, missing);
+    expect_refused(run_silosense(fmt::format("simulate --resume {} -q", quoted(path))),
+                   {"missing.ckpt", "\"" + key + "\"", "is missing", "without --resume"});
+  }
+
+  // An older format version, as an older silosense left it: refused on the version, naming the
+  // file's and this build's, before any entry is read.
+  const auto old = temp_path("old.ckpt");
+  std::filesystem::copy_file(ckpt, old, std::filesystem::copy_options::overwrite_existing);
+  {
+    const hid_t file = H5Fopen(old.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const hid_t attr = H5Aopen(file, "version", H5P_DEFAULT);
+    ASSERT_GE(attr, 0);
+    const std::int64_t older = io::kCheckpointVersion - 1;
+    EXPECT_GE(H5Awrite(attr, H5T_NATIVE_INT64, &older), 0);
+    H5Aclose(attr);
+    H5Fclose(file);
+  }
+  expect_refused(
+      run_silosense(fmt::format("simulate --resume {} -q", quoted(old))),
+      {"old.ckpt", fmt::format("format version {}", io::kCheckpointVersion - 1),
+       fmt::format("reads format version {}", io::kCheckpointVersion), "without --resume"});
+
+  // Stale: its run file now holds another scenario's run. The message names the checkpoint and
+  // says the scenario differs.
+  const auto other = temp_path("other.h5");
+  const auto generic = std::string(SILOSENSE_SOURCE_DIR) + "/tests/dem/data/drop_test.toml";
+  auto r = run_silosense(fmt::format("simulate {} -o {} -q", quoted(generic), quoted(other)));
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_refused(
+      run_silosense(fmt::format("simulate --resume {} -o {} -q", quoted(ckpt), quoted(other))),
+      {"run.ckpt", "other.h5", "stale checkpoint", "the scenario differs", "without --resume"});
+
+  // Another scenario's text in the checkpoint (a foreign checkpoint over this run file).
+  io::Checkpoint foreign = good;
+  foreign.texts["run.scenario_text"] += "\n# edited\n";
+  const auto foreign_path = temp_path("foreign.ckpt");
+  io::write_checkpoint(foreign_path, foreign);
+  expect_refused(run_silosense(fmt::format("simulate --resume {} -q", quoted(foreign_path))),
+                 {"foreign.ckpt", "the scenario differs", "without --resume"});
+
+  // None of the refusals touched the checkpoint or its run file: it still resumes.
+  r = run_silosense(fmt::format("simulate --resume {} -q", quoted(ckpt)));
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 }  // namespace
