@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libnlopt-cxx-dev libnlopt-dev
   libhdf5-dev hdf5-tools
-  libtomlplusplus-dev libcli11-dev libfmt-dev
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev
   python3-h5py python3-numpy

@@ -1,5 +1,6 @@
 silosense_test(io_snapshot_test SOURCES test_snapshot_roundtrip.cpp LIBS silosense::io LABEL unit)
 silosense_test(io_toml_reader_test SOURCES test_toml_reader.cpp LIBS silosense::io LABEL unit)
+silosense_test(io_json_reader_test SOURCES test_json_reader.cpp LIBS silosense::io LABEL unit)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dump.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/dump.cmake)
 endif()
