@@ -5,7 +5,6 @@ silosense_module(optimize
     src/estimator.cpp
     src/field_transform.cpp
     src/heuristics.cpp
-    src/json_value.cpp
     src/layout.cpp
     src/layout_file.cpp
     src/objective.cpp

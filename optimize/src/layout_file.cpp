@@ -1,139 +1,133 @@
 #include "silosense/optimize/layout_file.h"
 
-#include <cmath>
 #include <fmt/format.h>
+
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
-#include "json_value.h"
+#include "silosense/io/json_reader.h"
 
 namespace silosense::optimize {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-using detail::json_quote;
+using Json = nlohmann::ordered_json;
 
-// JSON has no NaN or infinity: write null.
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-
-std::string stats_json(const ErrorStats& s) {
-  return fmt::format(
-      "{{\"count\": {}, \"mean_abs\": {}, \"rms\": {}, \"max_abs\": {}, \"p95\": {}, \"bias\": {}, "
-      "\"scatter\": {}}}",
-      s.count, num(s.mean_abs), num(s.rms), num(s.max_abs), num(s.p95), num(s.bias), num(s.scatter));
+Json stats_json(const ErrorStats& s) {
+  return {{"count", s.count},   {"mean_abs", s.mean_abs}, {"rms", s.rms},         {"max_abs", s.max_abs},
+          {"p95", s.p95},       {"bias", s.bias},         {"scatter", s.scatter}};
 }
 
-double need_number(const detail::JsonValue& obj, const std::string& key, const std::string& where) {
-  const detail::JsonValue* v = obj.find(key);
-  if (v == nullptr || !v->is_number()) {
-    throw io::InputError(fmt::format("{}: key '{}' is missing or not a number", where, key));
-  }
-  return v->number();
+// The document is an object whose "format" is ours; anything else is some other file.
+void check_format(const nlohmann::json& doc, const std::string& where) {
+  const auto format = doc.is_object() ? doc.find("format") : doc.end();
+  if (doc.is_object() && format != doc.end() && format->is_string() && *format == kLayoutFormat) return;
+  const std::string found = !doc.is_object()               ? "the document is not a JSON object"
+                            : format == doc.end()          ? "the document has no key 'format'"
+                                                           : "found " + format->dump();
+  throw io::InputError(fmt::format("{}: not a layout file (key 'format' must be \"{}\"; {})", where,
+                                   kLayoutFormat, found));
 }
 
 }  // namespace
 
-std::string evaluation_to_json(const Evaluation& ev, bool per_snapshot) {
-  std::string out = fmt::format("{{\"value\": {}, \"relative_to_current\": {}, \"relative_to_capacity\": {}",
-                                num(ev.value), stats_json(ev.current), stats_json(ev.capacity));
-  std::vector<std::string> w;
-  for (Eigen::Index i = 0; i < ev.estimator.weights_m2.size(); ++i) w.push_back(num(ev.estimator.weights_m2(i)));
-  out += fmt::format(", \"estimator\": {{\"offset_m3\": {}, \"weights_m2\": [{}]}}",
-                     num(ev.estimator.offset_m3), fmt::join(w, ", "));
+Json evaluation_json(const Evaluation& ev, bool per_snapshot) {
+  Json out{{"value", ev.value},
+           {"relative_to_current", stats_json(ev.current)},
+           {"relative_to_capacity", stats_json(ev.capacity)}};
+  Json weights = Json::array();
+  for (Eigen::Index i = 0; i < ev.estimator.weights_m2.size(); ++i) weights.push_back(ev.estimator.weights_m2(i));
+  out["estimator"] = {{"offset_m3", ev.estimator.offset_m3}, {"weights_m2", std::move(weights)}};
   if (per_snapshot) {
-    std::vector<std::string> rows;
+    Json rows = Json::array();
     for (const SnapshotError& s : ev.snapshots) {
-      rows.push_back(fmt::format("{{\"estimate_m3\": {}, \"reference_m3\": {}, \"relative_to_current\": {}, "
-                                 "\"relative_to_capacity\": {}}}",
-                                 num(s.estimate_m3), num(s.reference_m3), num(s.relative_to_current),
-                                 num(s.relative_to_capacity)));
+      rows.push_back({{"estimate_m3", s.estimate_m3},
+                      {"reference_m3", s.reference_m3},
+                      {"relative_to_current", s.relative_to_current},
+                      {"relative_to_capacity", s.relative_to_capacity}});
     }
-    out += fmt::format(", \"snapshots\": [{}]", fmt::join(rows, ", "));
+    out["snapshots"] = std::move(rows);
   }
-  return out + "}";
+  return out;
 }
 
-std::string layout_report_to_json(const LayoutReport& r, bool per_snapshot) {
+Json layout_report_json(const LayoutReport& r, bool per_snapshot) {
   const Layout& l = r.layout;
-  std::vector<std::string> sensors;
+  Json sensors = Json::array();
   for (const SensorPosition& s : l.sensors) {
-    sensors.push_back(fmt::format(
-        "{{\"r_m\": {}, \"theta_deg\": {}, \"x_m\": {}, \"y_m\": {}, \"r_over_R\": {}}}",
-        num(s.r_m), num(s.theta_rad * kDeg), num(s.x_m()), num(s.y_m()),
-        num(s.r_over_radius(l.silo_radius_m))));
+    sensors.push_back({{"r_m", s.r_m},
+                       {"theta_deg", s.theta_rad * kDeg},
+                       {"x_m", s.x_m()},
+                       {"y_m", s.y_m()},
+                       {"r_over_R", s.r_over_radius(l.silo_radius_m)}});
   }
-  std::string out = fmt::format(
-      "{{\"name\": {}, \"sensor_count\": {}, \"sensor_model\": {}, \"silo_radius_m\": {}, "
-      "\"feasible\": {}, \"violation_m\": {},\n     \"sensors\": [{}]",
-      json_quote(l.name), l.size(), json_quote(l.sensor_model), num(l.silo_radius_m),
-      r.feasible ? "true" : "false", num(r.violation_m), fmt::join(sensors, ", "));
+  Json out{{"name", l.name},
+           {"sensor_count", l.size()},
+           {"sensor_model", l.sensor_model},
+           {"silo_radius_m", l.silo_radius_m},
+           {"feasible", r.feasible},
+           {"violation_m", r.violation_m},
+           {"sensors", std::move(sensors)}};
   if (r.evaluations > 0) {
-    out += fmt::format(",\n     \"evaluations\": {}, \"wall_time_s\": {}, \"termination\": {}",
-                       r.evaluations, num(r.wall_time_s), json_quote(r.termination));
+    out["evaluations"] = r.evaluations;
+    out["wall_time_s"] = r.wall_time_s;
+    out["termination"] = r.termination;
   }
-  if (r.train) out += ",\n     \"train\": " + evaluation_to_json(*r.train, per_snapshot);
-  if (r.test) out += ",\n     \"test\": " + evaluation_to_json(*r.test, per_snapshot);
-  return out + "}";
+  if (r.train) out["train"] = evaluation_json(*r.train, per_snapshot);
+  if (r.test) out["test"] = evaluation_json(*r.test, per_snapshot);
+  return out;
+}
+
+Json layouts_json(const LayoutFileHeader& h, const std::vector<LayoutReport>& layouts, bool per_snapshot) {
+  Json list = Json::array();
+  for (const LayoutReport& r : layouts) list.push_back(layout_report_json(r, per_snapshot));
+  return {{"format", kLayoutFormat},
+          {"version", kLayoutFormatVersion},
+          {"tool_version", h.tool_version},
+          {"estimator", h.estimator},
+          {"objective", h.objective},
+          {"scale", h.scale},
+          {"train_snapshots", h.train_snapshots},
+          {"test_snapshots", h.test_snapshots},
+          {"global_algorithm", h.global_algorithm},
+          {"local_algorithm", h.local_algorithm},
+          {"layouts", std::move(list)}};
 }
 
 std::string layouts_to_json(const LayoutFileHeader& h, const std::vector<LayoutReport>& layouts,
                             bool per_snapshot) {
-  std::string out = fmt::format(
-      "{{\n  \"format\": {}, \"version\": {}, \"tool_version\": {},\n  \"estimator\": {}, "
-      "\"objective\": {}, \"scale\": {}, \"train_snapshots\": {}, \"test_snapshots\": {},\n"
-      "  \"global_algorithm\": {}, \"local_algorithm\": {},\n  \"layouts\": [",
-      json_quote(kLayoutFormat), kLayoutFormatVersion, json_quote(h.tool_version),
-      json_quote(h.estimator), json_quote(h.objective), json_quote(h.scale), h.train_snapshots,
-      h.test_snapshots, json_quote(h.global_algorithm), json_quote(h.local_algorithm));
-  for (std::size_t i = 0; i < layouts.size(); ++i) {
-    out += (i == 0 ? "\n    " : ",\n    ") + layout_report_to_json(layouts[i], per_snapshot);
-  }
-  return out + "\n  ]\n}\n";
+  return io::json_text(layouts_json(h, layouts, per_snapshot));
 }
 
 std::vector<Layout> parse_layouts_json(const std::string& text, const std::string& where) {
-  detail::JsonValue doc;
-  try {
-    doc = detail::parse_json(text);
-  } catch (const detail::JsonError& e) {
-    throw io::InputError(fmt::format("{}: not valid JSON: {}", where, e.what()));
-  }
-  const detail::JsonValue* format = doc.find("format");
-  if (format == nullptr || !format->is_string() || format->string() != kLayoutFormat) {
-    throw io::InputError(fmt::format("{}: not a layout file (key 'format' must be \"{}\")", where,
-                                     kLayoutFormat));
-  }
-  if (need_number(doc, "version", where) > kLayoutFormatVersion) {
+  const nlohmann::json doc = io::parse_json(text, where);
+  check_format(doc, where);
+  const io::JsonNode root(doc, where);
+  if (const double version = root.number_at("version"); version > kLayoutFormatVersion) {
     throw io::InputError(fmt::format("{}: layout file version {} is newer than this silosense reads "
-                                     "({})", where, need_number(doc, "version", where),
-                                     kLayoutFormatVersion));
+                                     "({})", where, version, kLayoutFormatVersion));
   }
-  const detail::JsonValue* list = doc.find("layouts");
-  if (list == nullptr || !list->is_array() || list->array().empty()) {
-    throw io::InputError(fmt::format("{}: key 'layouts' must be a non-empty array", where));
-  }
+  const io::JsonNode list = root.at("layouts", "a non-empty array");
+  if (list.size() == 0) list.fail("is empty; expected at least one layout");
   std::vector<Layout> out;
   io::Problems problems;
-  for (std::size_t i = 0; i < list->array().size(); ++i) {
-    const detail::JsonValue& item = list->array()[i];
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const io::JsonNode item = list.at(i);
+    item.expect_object();
     const std::string at = fmt::format("{}: layouts[{}]", where, i);
     Layout l;
-    l.silo_radius_m = need_number(item, "silo_radius_m", at);
-    if (const auto* n = item.find("name"); n != nullptr && n->is_string()) l.name = n->string();
-    if (const auto* m = item.find("sensor_model"); m != nullptr && m->is_string()) l.sensor_model = m->string();
-    const detail::JsonValue* sensors = item.find("sensors");
-    if (sensors == nullptr || !sensors->is_array()) {
-      throw io::InputError(fmt::format("{}: key 'sensors' must be an array", at));
-    }
-    for (std::size_t s = 0; s < sensors->array().size(); ++s) {
-      const detail::JsonValue& p = sensors->array()[s];
-      const std::string sat = fmt::format("{}.sensors[{}]", at, s);
+    l.silo_radius_m = item.number_at("silo_radius_m");
+    if (const auto n = item.find("name")) l.name = n->string();
+    if (const auto m = item.find("sensor_model")) l.sensor_model = m->string();
+    const io::JsonNode sensors = item.at("sensors", "an array");
+    for (std::size_t s = 0; s < sensors.size(); ++s) {
+      const io::JsonNode p = sensors.at(s);
       // Polar keys win; x_m, y_m alone are accepted for hand-written layouts.
-      if (p.find("r_m") != nullptr) {
-        l.sensors.push_back({need_number(p, "r_m", sat), need_number(p, "theta_deg", sat) / kDeg});
+      if (p.contains("r_m")) {
+        l.sensors.push_back({p.number_at("r_m"), p.number_at("theta_deg") / kDeg});
       } else {
-        l.sensors.push_back(SensorPosition::from_xy(need_number(p, "x_m", sat), need_number(p, "y_m", sat)));
+        l.sensors.push_back(SensorPosition::from_xy(p.number_at("x_m"), p.number_at("y_m")));
       }
     }
     problems.append(l.check(at));
@@ -144,7 +138,7 @@ std::vector<Layout> parse_layouts_json(const std::string& text, const std::strin
 }
 
 std::vector<Layout> read_layout_file(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw io::InputError(fmt::format("{}: cannot open the layout file", path));
   std::stringstream buffer;
   buffer << in.rdbuf();

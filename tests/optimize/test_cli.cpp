@@ -45,8 +45,18 @@ TEST(OptimizeCli, OptimizeThenEvaluateTheWrittenLayouts) {
   const auto ev = run_silosense(fmt::format("evaluate {} --train {} --layout {} --layout random:40 --sensors 2 --json",
                                             quoted(test), quoted(train), quoted(layouts)));
   ASSERT_EQ(ev.code, 0) << ev.err;
-  EXPECT_NE(ev.out.find("\"random\": [{\"name\": \"random:40 (k=2)\""), std::string::npos) << ev.out;
-  EXPECT_NE(ev.out.find("\"test\": {\"value\""), std::string::npos);
+  // The layouts.json document with "random" appended; each entry's first key is its name, and
+  // each held-out layout has a "test" block that opens with its value.
+  const auto doc = nlohmann::ordered_json::parse(ev.out);
+  ASSERT_EQ(doc.back(), doc["random"]) << ev.out;
+  ASSERT_FALSE(doc["random"].empty()) << ev.out;
+  EXPECT_EQ(doc["random"][0].begin().key(), "name");
+  EXPECT_EQ(doc["random"][0]["name"], "random:40 (k=2)");
+  ASSERT_FALSE(doc["layouts"].empty());
+  for (const auto& l : doc["layouts"]) {
+    ASSERT_TRUE(l.contains("test")) << l.dump();
+    EXPECT_EQ(l["test"].begin().key(), "value");
+  }
 
   const auto table = run_silosense(fmt::format("evaluate {} --layout thesis-18 --estimator voronoi", quoted(train)));
   ASSERT_EQ(table.code, 0) << table.err;

@@ -1,4 +1,5 @@
 // layouts.json round trip, command-line value parsers, and the surface/ sensor bridge.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -55,6 +56,62 @@ TEST(LayoutFile, HandWrittenCartesianAndErrorsNameTheKey) {
   EXPECT_THROW(parse_layouts_json(missing, "m"), io::InputError);
   EXPECT_THROW(parse_layouts_json("{\"format\": 3", "bad"), io::InputError);
   EXPECT_THROW(parse_layouts_json(R"({"format": "other", "layouts": []})", "o"), io::InputError);
+}
+
+// What a malformed or wrongly shaped layouts file says: the file, where (line and column, or
+// the JSON pointer of the key) and what was expected.
+std::string layouts_error(const std::string& text, const std::string& where) {
+  try {
+    parse_layouts_json(text, where);
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(LayoutFile, MalformedFilesNameTheFileTheKeyAndWhatWasExpected) {
+  using ::testing::HasSubstr;
+  const std::string head = R"({"format": "silosense-layouts", "version": 1, "layouts": )";
+  EXPECT_THAT(layouts_error("{\"format\": 3", "bad.json"),
+              HasSubstr("bad.json: not valid JSON: parse error at line 1, column 13"));
+  EXPECT_THAT(layouts_error("{\"format\": \"silosense-layouts\",\n \"version\": 1,\n \"layouts\": [}\n", "l.json"),
+              HasSubstr("l.json: not valid JSON: parse error at line 3, column 14"));
+  EXPECT_THAT(layouts_error(R"({"format": "other", "layouts": []})", "o.json"),
+              HasSubstr("o.json: not a layout file (key 'format' must be \"silosense-layouts\"; found \"other\")"));
+  EXPECT_THAT(layouts_error("[1, 2]", "a.json"), HasSubstr("a.json: not a layout file"));
+  EXPECT_THAT(layouts_error(R"({"format": "silosense-layouts", "layouts": []})", "v.json"),
+              HasSubstr("v.json: /version: key is missing; expected a number"));
+  EXPECT_THAT(layouts_error(head + "[]}", "e.json"),
+              HasSubstr("e.json: /layouts: is empty; expected at least one layout"));
+  EXPECT_THAT(layouts_error(head + "{}}", "o.json"), HasSubstr("o.json: /layouts: is an object; expected an array"));
+  EXPECT_THAT(layouts_error(head + R"([{"sensors": []}]})", "r.json"),
+              HasSubstr("r.json: /layouts/0/silo_radius_m: key is missing; expected a number"));
+  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": "0.8", "sensors": []}]})", "s.json"),
+              HasSubstr("s.json: /layouts/0/silo_radius_m: is a string; expected a number"));
+  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8}]})", "n.json"),
+              HasSubstr("n.json: /layouts/0/sensors: key is missing; expected an array"));
+  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "name": 7, "sensors": []}]})", "k.json"),
+              HasSubstr("k.json: /layouts/0/name: is a number; expected a string"));
+  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [{"r_m": 0.5}]}]})", "m.json"),
+              HasSubstr("m.json: /layouts/0/sensors/0/theta_deg: key is missing; expected a number"));
+  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [{"x_m": 0.1, "y_m": null}]}]})", "y.json"),
+              HasSubstr("y.json: /layouts/0/sensors/0/y_m: is null; expected a number"));
+  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [7]}]})", "p.json"),
+              HasSubstr("p.json: /layouts/0/sensors/0: is a number; expected an object"));
+}
+
+// nlohmann's parser keeps its own stack, but a tree that deep would still be walked by
+// recursion (dump, comparison): nesting past io::kMaxJsonDepth is refused while parsing.
+TEST(LayoutFile, DeepNestingIsAnErrorNotACrash) {
+  const std::string deep = std::string(60000, '[') + std::string(60000, ']');
+  EXPECT_THAT(layouts_error(deep, "deep.json"),
+              ::testing::HasSubstr("deep.json: not valid JSON: arrays and objects nest deeper than 256 levels"));
+  const std::string inside = R"({"format": "silosense-layouts", "version": 1, "extra": )" + deep +
+                             R"(, "layouts": []})";
+  EXPECT_THAT(layouts_error(inside, "deep.json"), ::testing::HasSubstr("nest deeper than 256 levels"));
+  // 256 levels are fine (and then not a layout file).
+  EXPECT_THAT(layouts_error(std::string(256, '[') + std::string(256, ']'), "ok.json"),
+              ::testing::HasSubstr("ok.json: not a layout file"));
 }
 
 TEST(RunSettings, ParsersAcceptTheDocumentedFormsOnly) {
