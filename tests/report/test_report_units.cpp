@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "report/beverloo.h"
@@ -65,7 +66,8 @@ TEST(Table, CsvQuotesAndJsonNulls) {
   t.add_row({Cell::str("a,\"b\""), Cell::num(std::nan(""), 2)});
   t.add_row({Cell::str("c"), Cell::num(1.23456, 2)});
   EXPECT_EQ(t.to_csv(), "name,g: v [m]\n\"a,\"\"b\"\"\",\n" "c,1.23456\n");
-  EXPECT_THAT(t.to_json(), HasSubstr("[\"a,\\\"b\\\"\", null]"));
+  // The first row, parsed back: the quoted text and the NaN as null.
+  EXPECT_EQ(nlohmann::json::parse(t.to_json())["rows"][0], nlohmann::json::parse(R"(["a,\"b\"", null])"));
   EXPECT_THAT(t.to_html(), HasSubstr("colspan=\"1\" class=\"group\">g</th>"));
   EXPECT_THAT(t.to_markdown(), HasSubstr("| c | 1.23 |"));
 }
@@ -92,6 +94,22 @@ TEST(LayoutFileStats, ReadsTrainAndTestBlocks) {
   EXPECT_DOUBLE_EQ(s.layouts[0].train->bias, -0.001);
   EXPECT_FALSE(s.layouts[1].train.has_value());
   EXPECT_THROW(parse_layout_file_stats("{\"layouts\": [", "bad.json"), io::InputError);
+}
+
+TEST(LayoutFileStats, ErrorsNameTheFileAndTheKey) {
+  auto error = [](const std::string& text) {
+    try {
+      parse_layout_file_stats(text, "l.json");
+    } catch (const io::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_THAT(error("{\"layouts\": [\n  {\"name\": }]}"), HasSubstr("l.json: not valid JSON: parse error at line 2"));
+  EXPECT_THAT(error("{\"estimator\": \"mean\"}"), HasSubstr("l.json: /layouts: key is missing; expected an array"));
+  EXPECT_THAT(error("{\"layouts\": 3}"), HasSubstr("l.json: /layouts: is a number; expected an array"));
+  EXPECT_THAT(error("{\"layouts\": [[]]}"), HasSubstr("l.json: /layouts/0: is an array; expected an object"));
+  EXPECT_THAT(error(std::string(300, '[') + std::string(300, ']')), HasSubstr("l.json: not valid JSON: arrays and objects nest deeper than 256"));
 }
 
 TEST(ReportOptions, NamesEveryProblem) {

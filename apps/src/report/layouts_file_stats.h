@@ -1,7 +1,7 @@
 #pragma once
 // What layouts.json says about its layouts beyond their positions: the errors `silosense
 // optimize` measured on its training and test runs. optimize::read_layout_file returns the
-// layouts only, so the report reads these blocks itself with a small JSON reader.
+// layouts only, so the report reads these blocks itself (nlohmann::json, through io::parse_json).
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -33,7 +33,8 @@ struct LayoutFileStats {
   std::vector<LayoutFileEntry> layouts;  // in the file's order, as read_layout_file returns them
 };
 
-// Throws io::InputError naming the file and the offending position for malformed JSON.
+// Throws io::InputError naming the file and the line for malformed JSON, and the JSON pointer
+// when layouts is not an array of objects.
 LayoutFileStats read_layout_file_stats(const std::string& path);
 LayoutFileStats parse_layout_file_stats(const std::string& text, const std::string& where);
 

@@ -11,6 +11,7 @@
 #include "report/report_data.h"
 #include "report/report_tables.h"
 #include "report/report_text.h"
+#include "silosense/io/json_reader.h"
 #include "silosense/io/version.h"
 
 namespace silosense::report {
@@ -171,14 +172,17 @@ ReportSummary write_report(const ReportOptions& options) {
   summary.index_html = fs::absolute(dir / "index.html").string();
   summary.report_md = fs::absolute(dir / "report.md").string();
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_file(dir / "summary.json",
-             fmt::format("{{\n  \"tool_version\": {},\n  \"headline\": {},\n  \"recommended_layout\": {},\n"
-                         "  \"recommended_sensors\": {},\n  \"recommended_error\": {},\n  \"one_sixth_d_error\": {},\n"
-                         "  \"objective\": {},\n  \"estimator\": {},\n  \"scenarios\": {},\n  \"snapshots\": {}\n}}\n",
-                         json_quote(io::version_string()), json_quote(summary.headline),
-                         json_quote(summary.recommended_layout), summary.recommended_sensors,
-                         json_number(summary.recommended_error), json_number(summary.one_sixth_d_error),
-                         json_quote(d.aggregate), json_quote(d.estimator), summary.scenarios, summary.snapshots));
+  const nlohmann::ordered_json summary_doc{{"tool_version", io::version_string()},
+                                           {"headline", summary.headline},
+                                           {"recommended_layout", summary.recommended_layout},
+                                           {"recommended_sensors", summary.recommended_sensors},
+                                           {"recommended_error", summary.recommended_error},
+                                           {"one_sixth_d_error", summary.one_sixth_d_error},
+                                           {"objective", d.aggregate},
+                                           {"estimator", d.estimator},
+                                           {"scenarios", summary.scenarios},
+                                           {"snapshots", summary.snapshots}};
+  write_file(dir / "summary.json", io::json_text(summary_doc));
   return summary;
 }
 

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "silosense/io/json_reader.h"
+
 namespace silosense::report {
 namespace {
 
@@ -25,6 +27,9 @@ std::string md_cell(const std::string& s) {
   for (char ch : s) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
   return out;
 }
+
+// Shortest text that reads back as the same double.
+std::string csv_number(double v) { return fmt::format("{}", v); }
 
 bool has_groups(const std::vector<Column>& columns) {
   for (const auto& c : columns)
@@ -66,25 +71,6 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
-std::string json_quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += static_cast<char>(ch);
-    } else if (ch == '\n') {
-      out += "\\n";
-    } else if (ch < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<unsigned>(ch));
-    } else {
-      out += static_cast<char>(ch);
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
-
 std::string Table::to_csv() const {
   std::string out;
   for (std::size_t c = 0; c < columns.size(); ++c) {
@@ -96,7 +82,7 @@ std::string Table::to_csv() const {
     for (std::size_t c = 0; c < row.size(); ++c) {
       const Cell& cell = row[c];
       if (c) out += ',';
-      out += cell.value ? json_number(*cell.value) : csv_field(cell.text == "\u2013" ? "" : cell.text);
+      out += cell.value ? csv_number(*cell.value) : csv_field(cell.text == "\u2013" ? "" : cell.text);
     }
     out += "\n";
   }
@@ -104,25 +90,21 @@ std::string Table::to_csv() const {
 }
 
 std::string Table::to_json() const {
-  std::string out = fmt::format("{{\n  \"id\": {},\n  \"title\": {},\n  \"caption\": {},\n  \"columns\": [",
-                                json_quote(id), json_quote(title), json_quote(caption));
-  for (std::size_t c = 0; c < columns.size(); ++c) {
-    out += fmt::format("{}{{\"name\": {}, \"unit\": {}, \"group\": {}}}", c ? ", " : "",
-                       json_quote(columns[c].name), json_quote(columns[c].unit), json_quote(columns[c].group));
-  }
-  out += "],\n  \"rows\": [";
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    out += r ? ",\n    [" : "\n    [";
-    for (std::size_t c = 0; c < rows[r].size(); ++c) {
-      const Cell& cell = rows[r][c];
-      out += c ? ", " : "";
-      if (cell.value) out += json_number(*cell.value);
-      else if (cell.text == "\u2013") out += "null";
-      else out += json_quote(cell.text);
+  using Json = nlohmann::ordered_json;
+  Json cols = Json::array();
+  for (const Column& c : columns) cols.push_back({{"name", c.name}, {"unit", c.unit}, {"group", c.group}});
+  Json body = Json::array();
+  for (const auto& row : rows) {
+    Json r = Json::array();
+    for (const Cell& cell : row) {
+      if (cell.value) r.push_back(*cell.value);
+      else if (cell.text == "\u2013") r.push_back(nullptr);
+      else r.push_back(cell.text);
     }
-    out += "]";
+    body.push_back(std::move(r));
   }
-  return out + "\n  ]\n}\n";
+  return io::json_text(Json{{"id", id}, {"title", title}, {"caption", caption}, {"columns", std::move(cols)},
+                            {"rows", std::move(body)}});
 }
 
 std::string Table::to_markdown() const {

@@ -42,9 +42,5 @@ struct Table {
 
 // Escapes &, <, >, " for HTML text and attributes.
 std::string html_escape(const std::string& s);
-// A JSON string literal (quotes included).
-std::string json_quote(const std::string& s);
-// Shortest round-trip text of a double; "null" when not finite.
-std::string json_number(double v);
 
 }  // namespace silosense::report
