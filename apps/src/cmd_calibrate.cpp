@@ -3,7 +3,6 @@
 // evaluation goes to DIR/evaluations.csv as it finishes; --resume replays that log.
 #include <fmt/core.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,7 @@
 #include "calibrate/silo_evaluator.h"
 #include "command.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/json_reader.h"
 
 namespace silosense::app {
 namespace {
@@ -27,36 +27,25 @@ struct CalibrateArgs {
   bool quiet = false;
 };
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-
 std::string summary_json(const calibrate::CalibrationSpec& spec, const calibrate::CalibrationResult& r) {
-  std::string out = fmt::format("{{\n  \"calibration\": \"{}\",\n  \"scenario\": \"{}\",\n"
-                                "  \"target\": \"{}\",\n  \"algorithm\": \"{}\",\n"
-                                "  \"termination\": \"{}\",\n  \"evaluations\": {},\n"
-                                "  \"replayed\": {},\n",
-                                json_escape(spec.path), json_escape(spec.scenario_path),
-                                calibrate::to_string(spec.target.kind), spec.algorithm,
-                                json_escape(r.termination), r.evaluations.size(), r.replayed);
+  nlohmann::ordered_json out{{"calibration", spec.path},
+                             {"scenario", spec.scenario_path},
+                             {"target", calibrate::to_string(spec.target.kind)},
+                             {"algorithm", spec.algorithm},
+                             {"termination", r.termination},
+                             {"evaluations", r.evaluations.size()},
+                             {"replayed", r.replayed}};
   if (r.best >= 0) {
     const auto& b = r.evaluations[static_cast<std::size_t>(r.best)];
-    out += fmt::format("  \"best_evaluation\": {},\n  \"fitted\": {{", b.index);
-    for (std::size_t k = 0; k < spec.parameters.size(); ++k)
-      out += fmt::format("{}\"{}\": {}", k ? ", " : "", spec.parameters[k].name,
-                         json_number(b.parameters[k]));
-    out += fmt::format("}},\n  \"measured\": {},\n  \"misfit\": {},\n", json_number(b.measured),
-                       json_number(b.misfit));
+    out["best_evaluation"] = b.index;
+    nlohmann::ordered_json fitted = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < spec.parameters.size(); ++k) fitted[spec.parameters[k].name] = b.parameters[k];
+    out["fitted"] = std::move(fitted);
+    out["measured"] = b.measured;
+    out["misfit"] = b.misfit;
   }
-  out += "  \"log\": \"evaluations.csv\"\n}\n";
-  return out;
+  out["log"] = "evaluations.csv";
+  return io::json_text(out);
 }
 
 const char* unit_of(calibrate::Target::Kind k) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "command.h"
+#include "silosense/io/json_reader.h"
 #include "silosense/io/version.h"
 #include "silosense/optimize/heuristics.h"
 #include "silosense/optimize/layout_file.h"
@@ -88,19 +89,22 @@ int run_evaluate(EvaluateArgs& a) {
   if (a.json) {
     optimize::LayoutFileHeader h{io::version_string(), a.run.estimator, a.run.objective, a.run.scale,
                                  objective.size(), prepared.test.fields.size(), "", ""};
-    std::string doc = optimize::layouts_to_json(h, reports, a.per_snapshot);
-    std::vector<std::string> rows;
+    // Same document as layouts.json, with the random distributions appended.
+    nlohmann::ordered_json doc = optimize::layouts_json(h, reports, a.per_snapshot);
+    nlohmann::ordered_json random = nlohmann::ordered_json::array();
     for (const auto& g : groups) {
       const auto& st = g.study;
-      rows.push_back(fmt::format(
-          "{{\"name\": \"{}\", \"sensor_count\": {}, \"draws\": {}, \"value_p5\": {:.10g}, "
-          "\"value_median\": {:.10g}, \"value_p95\": {:.10g}, \"value_min\": {:.10g}, \"value_max\": {:.10g}}}",
-          g.name, st.sensors, st.values.size(), st.p5, st.median, st.p95, st.values.front(),
-          st.values.back()));
+      random.push_back({{"name", g.name},
+                        {"sensor_count", st.sensors},
+                        {"draws", st.values.size()},
+                        {"value_p5", st.p5},
+                        {"value_median", st.median},
+                        {"value_p95", st.p95},
+                        {"value_min", st.values.front()},
+                        {"value_max", st.values.back()}});
     }
-    // Same document as layouts.json, with the random distributions appended.
-    doc.resize(doc.rfind('}'));
-    fmt::print("{},\n  \"random\": [{}]\n}}\n", doc.substr(0, doc.find_last_not_of(" \n") + 1), fmt::join(rows, ",\n    "));
+    doc["random"] = std::move(random);
+    fmt::print("{}", io::json_text(doc));
     return kExitOk;
   }
   fmt::print("{} |e| relative to {} volume, estimator {}, sensor {}, judged on {} ({} snapshots)\n",

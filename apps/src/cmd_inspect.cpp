@@ -1,17 +1,17 @@
-// silosense inspect: what a snapshot file holds, for people (a table) and programs (--json).
+// silosense inspect: what a snapshot file holds, for people (a table) and programs (--json; strings
+// that are not UTF-8 are written with U+FFFD in their place).
 // A damaged frame is listed with its problem rather than hiding the rest; the exit code is 2.
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <limits>
 #include <memory>
 #include <optional>
-#include <string_view>
 
 #include "command.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"
 
 namespace silosense::app {
@@ -68,208 +68,62 @@ FileSummary summarize(const std::string& path) {
   return s;
 }
 
-// Minimal JSON writer: objects, arrays, strings (escaped, invalid UTF-8 replaced), numbers
-// (non-finite as null), indented two spaces.
-class JsonWriter {
- public:
-  JsonWriter& begin_object() { return open('{'); }
-  JsonWriter& end_object() { return close('}'); }
-  JsonWriter& begin_array() { return open('['); }
-  JsonWriter& end_array() { return close(']'); }
-  JsonWriter& key(std::string_view k) {
-    separate();
-    quote(k);
-    out_ += ": ";
-    after_key_ = true;
-    return *this;
-  }
-  JsonWriter& string(std::string_view v) {
-    separate();
-    quote(v);
-    return *this;
-  }
-  JsonWriter& number(double v) {
-    separate();
-    out_ += std::isfinite(v) ? fmt::format("{}", v) : "null";
-    return *this;
-  }
-  JsonWriter& integer(std::int64_t v) {
-    separate();
-    out_ += fmt::format("{}", v);
-    return *this;
-  }
-  JsonWriter& null() {
-    separate();
-    out_ += "null";
-    return *this;
-  }
-  // A short numeric array on one line, e.g. a corner [x, y, z].
-  JsonWriter& vec3(const io::Vec3& v) {
-    separate();
-    out_ += '[';
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (k > 0) out_ += ", ";
-      out_ += std::isfinite(v[k]) ? fmt::format("{}", v[k]) : "null";
-    }
-    out_ += ']';
-    return *this;
-  }
-  const std::string& str() const { return out_; }
-
- private:
-  JsonWriter& open(char c) {
-    separate();
-    out_ += c;
-    first_.push_back(true);
-    return *this;
-  }
-  JsonWriter& close(char c) {
-    const bool empty = first_.back();
-    first_.pop_back();
-    if (!empty) newline();
-    out_ += c;
-    return *this;
-  }
-  void separate() {
-    if (after_key_) {
-      after_key_ = false;
-      return;
-    }
-    if (first_.empty()) return;
-    if (!first_.back()) out_ += ',';
-    first_.back() = false;
-    newline();
-  }
-  void newline() {
-    out_ += '\n';
-    out_.append(2 * first_.size(), ' ');
-  }
-  void quote(std::string_view s) {
-    out_ += '"';
-    std::size_t i = 0;
-    while (i < s.size()) {
-      const auto c = static_cast<unsigned char>(s[i]);
-      if (c < 0x80) {
-        switch (c) {
-          case '"': out_ += "\\\""; break;
-          case '\\': out_ += "\\\\"; break;
-          case '\n': out_ += "\\n"; break;
-          case '\r': out_ += "\\r"; break;
-          case '\t': out_ += "\\t"; break;
-          default:
-            if (c < 0x20)
-              out_ += fmt::format("\\u{:04x}", c);
-            else
-              out_ += static_cast<char>(c);
-        }
-        ++i;
-        continue;
-      }
-      const std::size_t len = utf8_length(s, i);
-      if (len == 0) {
-        out_ += "\\ufffd";  // not UTF-8: JSON must be
-        ++i;
-      } else {
-        out_.append(s.substr(i, len));
-        i += len;
-      }
-    }
-    out_ += '"';
-  }
-  // Length of the well-formed UTF-8 sequence at s[i] (lead byte >= 0x80), or 0.
-  static std::size_t utf8_length(std::string_view s, std::size_t i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    const std::size_t len = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3
-                            : c >= 0xf0 && c <= 0xf4                             ? 4
-                                                                                 : 0;
-    if (len == 0 || i + len > s.size()) return 0;
-    for (std::size_t k = 1; k < len; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return 0;
-    const auto c1 = static_cast<unsigned char>(s[i + 1]);
-    // Overlong forms, surrogates and code points past U+10FFFF.
-    if ((c == 0xe0 && c1 < 0xa0) || (c == 0xed && c1 > 0x9f) || (c == 0xf0 && c1 < 0x90) ||
-        (c == 0xf4 && c1 > 0x8f))
-      return 0;
-    return len;
-  }
-
-  std::string out_;
-  std::vector<bool> first_;  // per open container: nothing written in it yet
-  bool after_key_ = false;
-};
-
 void write_json(const FileSummary& s) {
-  JsonWriter j;
-  j.begin_object();
-  j.key("file").string(s.path);
-  j.key("xdmf").string(io::xdmf_path_for(s.path));
-  j.key("format").string(io::kSnapshotFormat);
-  j.key("version").integer(s.info.format_version);
-  j.key("scenario_name").string(s.info.scenario_name);
-  j.key("scenario").string(s.info.scenario_text);
-  j.key("tool_version").string(s.info.tool_version);
-  j.key("silo");
+  using Json = nlohmann::ordered_json;
+  Json doc{{"file", s.path},
+           {"xdmf", io::xdmf_path_for(s.path)},
+           {"format", io::kSnapshotFormat},
+           {"version", s.info.format_version},
+           {"scenario_name", s.info.scenario_name},
+           {"scenario", s.info.scenario_text},
+           {"tool_version", s.info.tool_version},
+           {"silo", nullptr}};
   if (s.info.silo) {
     const auto& silo = *s.info.silo;
-    j.begin_object();
-    j.key("radius_m").number(silo.radius_m);
-    j.key("height_m").number(silo.height_m);
-    j.key("floor_z_m").number(silo.floor_z_m);
-    j.key("gates").begin_array();
+    Json gates = Json::array();
     for (const auto& g : silo.gates) {
-      j.begin_object();
-      j.key("name").string(g.name);
-      j.key("shape").string(g.shape);
-      j.key("center_x_m").number(g.center_x_m);
-      j.key("center_y_m").number(g.center_y_m);
-      j.key("size_x_m").number(g.size_x_m);
-      j.key("size_y_m").number(g.size_y_m);
-      j.key("radius_m").number(g.radius_m);
-      j.key("area_m2").number(g.area_m2());
-      j.key("open_time_s").number(g.open_time_s);
-      j.end_object();
+      gates.push_back({{"name", g.name},
+                       {"shape", g.shape},
+                       {"center_x_m", g.center_x_m},
+                       {"center_y_m", g.center_y_m},
+                       {"size_x_m", g.size_x_m},
+                       {"size_y_m", g.size_y_m},
+                       {"radius_m", g.radius_m},
+                       {"area_m2", g.area_m2()},
+                       {"open_time_s", g.open_time_s}});
     }
-    j.end_array();
-    j.end_object();
-  } else {
-    j.null();
+    doc["silo"] = {{"radius_m", silo.radius_m},
+                   {"height_m", silo.height_m},
+                   {"floor_z_m", silo.floor_z_m},
+                   {"gates", std::move(gates)}};
   }
-  j.key("materials").begin_array();
+  Json materials = Json::array();
   for (const auto& m : s.info.materials) {
-    j.begin_object();
-    j.key("name").string(m.name);
-    j.key("properties").begin_object();
-    for (const auto& [k, v] : m.properties) j.key(k).number(v);
-    j.end_object();
-    j.end_object();
+    Json properties = Json::object();
+    for (const auto& [k, v] : m.properties) properties[k] = v;
+    materials.push_back({{"name", m.name}, {"properties", std::move(properties)}});
   }
-  j.end_array();
-  j.key("history_length").integer(static_cast<std::int64_t>(s.history_length));
-  if (!s.history_error.empty()) j.key("history_error").string(s.history_error);
-  j.key("frame_count").integer(static_cast<std::int64_t>(s.frames.size()));
-  j.key("frames").begin_array();
+  doc["materials"] = std::move(materials);
+  doc["history_length"] = s.history_length;
+  if (!s.history_error.empty()) doc["history_error"] = s.history_error;
+  doc["frame_count"] = s.frames.size();
+  Json frames = Json::array();
   for (const auto& f : s.frames) {
-    j.begin_object();
-    j.key("name").string(f.meta.name);
-    j.key("time_s").number(f.meta.time_s);
-    j.key("step").integer(f.meta.step);
-    j.key("particle_count").integer(static_cast<std::int64_t>(f.meta.particle_count));
-    j.key("discharged_mass_kg").number(f.meta.discharged_mass_kg);
-    j.key("bounding_box_m");
+    Json frame{{"name", f.meta.name},
+               {"time_s", f.meta.time_s},
+               {"step", f.meta.step},
+               {"particle_count", f.meta.particle_count},
+               {"discharged_mass_kg", f.meta.discharged_mass_kg},
+               {"bounding_box_m", nullptr}};
     if (f.bounds) {
-      j.begin_object();
-      j.key("min").vec3((*f.bounds)[0]);
-      j.key("max").vec3((*f.bounds)[1]);
-      j.end_object();
-    } else {
-      j.null();
+      const auto& [lo, hi] = *f.bounds;
+      frame["bounding_box_m"] = {{"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}};
     }
-    if (!f.error.empty()) j.key("error").string(f.error);
-    j.end_object();
+    if (!f.error.empty()) frame["error"] = f.error;
+    frames.push_back(std::move(frame));
   }
-  j.end_array();
-  j.end_object();
-  fmt::print("{}\n", j.str());
+  doc["frames"] = std::move(frames);
+  fmt::print("{}", io::json_text(doc));
 }
 
 void write_text(const FileSummary& s) {

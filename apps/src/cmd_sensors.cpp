@@ -10,6 +10,7 @@
 
 #include "command.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/surface/particle_bed.h"
 #include "silosense/surface/sensors.h"
@@ -32,21 +33,6 @@ struct SensorsArgs {
   std::uint64_t seed = 0;
   bool json = false;
 };
-
-std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<int>(c));
-      continue;
-    }
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
 
 std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double default_mount) {
   io::Problems problems;
@@ -90,26 +76,31 @@ struct FrameReadings {
 void print(const SensorsArgs& a, const std::vector<surface::SensorSpec>& specs,
            const std::vector<FrameReadings>& frames, const char* source) {
   if (a.json) {
-    fmt::print("{{\"input\": {}, \"source\": {}, \"type\": {}, \"sensors\": [", quoted(a.input),
-               quoted(source), quoted(a.type));
-    for (std::size_t k = 0; k < specs.size(); ++k)
-      fmt::print("{}{{\"x_m\": {}, \"y_m\": {}, \"seed\": {}}}", k ? ", " : "",
-                 number(specs[k].x_m), number(specs[k].y_m), specs[k].noise.seed);
-    fmt::print("],\n\"frames\": [");
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      fmt::print("{}\n  {{\"frame\": {}, \"time_s\": {}, \"reference_volume_m3\": {}, "
-                 "\"readings\": [", f ? "," : "", quoted(frames[f].name), number(frames[f].time_s),
-                 number(frames[f].reference_volume_m3));
-      for (std::size_t k = 0; k < frames[f].readings.size(); ++k) {
-        const surface::Reading& r = frames[f].readings[k];
-        fmt::print("{}{{\"level_m\": {}, \"true_level_m\": {}, \"echo_x_m\": {}, \"echo_y_m\": {}, "
-                   "\"echo_height_m\": {}, \"valid\": {}}}", k ? ", " : "", number(r.level_m),
-                   number(r.true_level_m), number(r.echo_x_m), number(r.echo_y_m),
-                   number(r.echo_height_m), r.valid ? "true" : "false");
+    using Json = nlohmann::ordered_json;
+    Json sensors = Json::array();
+    for (const surface::SensorSpec& spec : specs)
+      sensors.push_back({{"x_m", spec.x_m}, {"y_m", spec.y_m}, {"seed", spec.noise.seed}});
+    Json rows = Json::array();
+    for (const FrameReadings& f : frames) {
+      Json readings = Json::array();
+      for (const surface::Reading& r : f.readings) {
+        readings.push_back({{"level_m", r.level_m},
+                            {"true_level_m", r.true_level_m},
+                            {"echo_x_m", r.echo_x_m},
+                            {"echo_y_m", r.echo_y_m},
+                            {"echo_height_m", r.echo_height_m},
+                            {"valid", r.valid}});
       }
-      fmt::print("]}}");
+      rows.push_back({{"frame", f.name},
+                      {"time_s", f.time_s},
+                      {"reference_volume_m3", f.reference_volume_m3},
+                      {"readings", std::move(readings)}});
     }
-    fmt::print("\n]}}\n");
+    fmt::print("{}", io::json_text(Json{{"input", a.input},
+                                        {"source", source},
+                                        {"type", a.type},
+                                        {"sensors", std::move(sensors)},
+                                        {"frames", std::move(rows)}}));
     return;
   }
   fmt::print("{}: {} {} sensor(s), readings in m above the floor ({})\n", a.input, specs.size(),

@@ -2,7 +2,6 @@
 // written as a surface file (the optimizer's input) and as PLY meshes for ParaView.
 #include <fmt/core.h>
 
-#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -10,6 +9,7 @@
 
 #include "command.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/surface/frame_volume.h"
 #include "silosense/surface/mesh_export.h"
@@ -30,35 +30,26 @@ struct VolumeArgs {
   bool ignore_outside = false;
 };
 
-std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<int>(c));
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string frame_json(const std::string& name, const surface::FrameVolume& v) {
-  return fmt::format(
-      "{{\"frame\": {}, \"time_s\": {}, \"tin_volume_m3\": {}, \"envelope_volume_m3\": {}, "
-      "\"smoothed_volume_m3\": {}, \"smoothing_scale_m\": {}, \"particle_volume_m3\": {}, "
-      "\"solid_volume_m3\": {}, \"porosity\": {}, \"measurement_spheres\": {}, "
-      "\"fill_fraction\": {}, \"surface_min_m\": {}, \"surface_max_m\": {}, "
-      "\"surface_mean_m\": {}, \"surface_std_m\": {}, \"particles_used\": {}, "
-      "\"particles_below_floor\": {}, \"particles_in_flight\": {}, \"particles_outside\": {}}}",
-      quoted(name), number(v.time_s), number(v.tin_volume_m3), number(v.envelope_volume_m3),
-      number(v.smoothed_volume_m3), number(v.smoothing_scale_m), number(v.particle_volume_m3),
-      number(v.solid_volume_m3), number(v.porosity), v.measurement_spheres,
-      number(v.fill_fraction), number(v.heights.min_m), number(v.heights.max_m),
-      number(v.heights.mean_m), number(v.heights.std_m), v.bed.used, v.bed.below_floor,
-      v.bed.in_flight, v.bed.outside_wall);
+nlohmann::ordered_json frame_json(const std::string& name, const surface::FrameVolume& v) {
+  return {{"frame", name},
+          {"time_s", v.time_s},
+          {"tin_volume_m3", v.tin_volume_m3},
+          {"envelope_volume_m3", v.envelope_volume_m3},
+          {"smoothed_volume_m3", v.smoothed_volume_m3},
+          {"smoothing_scale_m", v.smoothing_scale_m},
+          {"particle_volume_m3", v.particle_volume_m3},
+          {"solid_volume_m3", v.solid_volume_m3},
+          {"porosity", v.porosity},
+          {"measurement_spheres", v.measurement_spheres},
+          {"fill_fraction", v.fill_fraction},
+          {"surface_min_m", v.heights.min_m},
+          {"surface_max_m", v.heights.max_m},
+          {"surface_mean_m", v.heights.mean_m},
+          {"surface_std_m", v.heights.std_m},
+          {"particles_used", v.bed.used},
+          {"particles_below_floor", v.bed.below_floor},
+          {"particles_in_flight", v.bed.in_flight},
+          {"particles_outside", v.bed.outside_wall}};
 }
 
 int run_volume(const VolumeArgs& a) {
@@ -80,11 +71,13 @@ int run_volume(const VolumeArgs& a) {
     writer = std::make_unique<surface::SurfaceWriter>(a.output, info.scenario_name, a.run);
   if (!a.mesh_dir.empty()) std::filesystem::create_directories(a.mesh_dir);
 
-  if (a.json) {
-    fmt::print("{{\"run\": {}, \"scenario\": {}, \"silo_radius_m\": {}, \"silo_height_m\": {}, "
-               "\"frames\": [", quoted(a.run), quoted(info.scenario_name),
-               number(info.silo->radius_m), number(info.silo->height_m));
-  } else {
+  // With --json the document is printed once every frame is measured.
+  nlohmann::ordered_json doc{{"run", a.run},
+                             {"scenario", info.scenario_name},
+                             {"silo_radius_m", info.silo->radius_m},
+                             {"silo_height_m", info.silo->height_m},
+                             {"frames", nlohmann::ordered_json::array()}};
+  if (!a.json) {
     fmt::print("{}: scenario '{}', silo radius {:g} m, {} frames\n", a.run, info.scenario_name,
                info.silo->radius_m, reader.frame_count());
     fmt::print("{:>8} {:>9} {:>12} {:>12} {:>12} {:>8} {:>7} {:>8} {:>8} {:>8} {:>8}\n", "frame",
@@ -109,7 +102,7 @@ int run_volume(const VolumeArgs& a) {
                          s.mesh, info.silo->floor_z_m);
     }
     if (a.json) {
-      fmt::print("{}\n  {}", i == 0 ? "" : ",", frame_json(name, v));
+      doc["frames"].push_back(frame_json(name, v));
     } else {
       fmt::print("{:>8} {:>9.4f} {:>12.6g} {:>12.6g} {:>12.6g} {:>8.4f} {:>7.2f} {:>8.4f} {:>8.4f} "
                  "{:>8.4f} {:>8.4f}\n", name, v.time_s, v.tin_volume_m3, v.envelope_volume_m3,
@@ -117,7 +110,7 @@ int run_volume(const VolumeArgs& a) {
                  v.heights.max_m, v.heights.mean_m, v.heights.std_m);
     }
   }
-  if (a.json) fmt::print("\n]}}\n");
+  if (a.json) fmt::print("{}", io::json_text(doc));
   else if (writer) fmt::print("surface file: {} ({} frames)\n", a.output, writer->frame_count());
   return kExitOk;
 }

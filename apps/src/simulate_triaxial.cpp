@@ -11,6 +11,7 @@
 #include "report/gnuplot.h"
 #include "silosense/dem/triaxial.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/json_reader.h"
 
 namespace silosense::app {
 namespace {
@@ -45,25 +46,32 @@ std::string samples_csv(const dem::TriaxialResult& r) {
 }
 
 std::string summary_json(const dem::TriaxialScenario& s, const dem::TriaxialResult& r) {
-  return fmt::format(
-      "{{\n  \"scenario\": \"{}\",\n  \"particles\": {},\n  \"radius_scale\": {:.9g},\n"
-      "  \"sample_porosity\": {:.6g},\n  \"confining_stress_pa\": {:.9g},\n"
-      "  \"consolidated\": {},\n  \"consolidation_time_s\": {:.6g},\n"
-      "  \"axial_stress_consolidated_pa\": {:.9g},\n  \"radial_stress_consolidated_pa\": {:.9g},\n"
-      "  \"length0_m\": {:.9g},\n  \"radius0_m\": {:.9g},\n  \"young_modulus_pa\": {:.9g},\n"
-      "  \"young_modulus_reload_pa\": {:.9g},\n  \"poisson_ratio\": {:.6g},\n"
-      "  \"loading_fit_window\": [{:.6g}, {:.6g}],\n  \"young_modulus_loading_pa\": {:.9g},\n"
-      "  \"poisson_ratio_loading\": {:.6g},\n"
-      "  \"peak_deviatoric_stress_pa\": {:.9g},\n  \"max_confining_error\": {:.6g},\n"
-      "  \"bonds_formed\": {},\n  \"bonds_intact\": {},\n"
-      "  \"time_step_s\": {:.6g},\n  \"steps\": {},\n  \"wall_time_s\": {:.3f}\n}}\n",
-      s.name, r.particles, r.radius_scale, r.sample_porosity, s.loading.confining_stress_pa,
-      r.consolidated ? "true" : "false", r.consolidation_time_s, r.axial_stress_consolidated_pa,
-      r.radial_stress_consolidated_pa, r.length0_m, r.radius0_m, r.young_modulus_pa,
-      r.young_modulus_reload_pa, r.poisson_ratio, s.loading.loading_fit_from,
-      s.loading.loading_fit_to, r.young_modulus_loading_pa, r.poisson_ratio_loading,
-      r.peak_deviatoric_stress_pa,
-      r.max_confining_error, r.bonds_formed, r.bonds_intact, r.time_step_s, r.steps, r.wall_time_s);
+  const nlohmann::ordered_json doc{
+      {"scenario", s.name},
+      {"particles", r.particles},
+      {"radius_scale", r.radius_scale},
+      {"sample_porosity", r.sample_porosity},
+      {"confining_stress_pa", s.loading.confining_stress_pa},
+      {"consolidated", r.consolidated},
+      {"consolidation_time_s", r.consolidation_time_s},
+      {"axial_stress_consolidated_pa", r.axial_stress_consolidated_pa},
+      {"radial_stress_consolidated_pa", r.radial_stress_consolidated_pa},
+      {"length0_m", r.length0_m},
+      {"radius0_m", r.radius0_m},
+      {"young_modulus_pa", r.young_modulus_pa},
+      {"young_modulus_reload_pa", r.young_modulus_reload_pa},
+      {"poisson_ratio", r.poisson_ratio},
+      {"loading_fit_window", {s.loading.loading_fit_from, s.loading.loading_fit_to}},
+      {"young_modulus_loading_pa", r.young_modulus_loading_pa},
+      {"poisson_ratio_loading", r.poisson_ratio_loading},
+      {"peak_deviatoric_stress_pa", r.peak_deviatoric_stress_pa},
+      {"max_confining_error", r.max_confining_error},
+      {"bonds_formed", r.bonds_formed},
+      {"bonds_intact", r.bonds_intact},
+      {"time_step_s", r.time_step_s},
+      {"steps", r.steps},
+      {"wall_time_s", r.wall_time_s}};
+  return io::json_text(doc);
 }
 
 // Two panels as in the thesis' figures 6.19 and 6.20.

@@ -1,5 +1,7 @@
 // silosense calibrate end to end: bad input exits 2 naming the key and the fix; a calibration of
 // a tiny silo against a discharge rate, interrupted and resumed, replays its log.
+#include <nlohmann/json.hpp>
+
 #include "cli_run.h"
 
 namespace silosense::test {
@@ -126,7 +128,11 @@ TEST(CalibrateCli, TinySiloDischargeRateResumes) {
   EXPECT_EQ(count_lines(second), 4u) << second;
   EXPECT_EQ(second.substr(0, first.size()), first);
   const std::string json = read_text(out + "/calibration.json");
-  EXPECT_NE(json.find("\"fitted\": {\"particle_friction\""), std::string::npos) << json;
+  // "fitted" holds the parameters in the spec's order, particle_friction first.
+  const auto summary = nlohmann::ordered_json::parse(json);
+  ASSERT_TRUE(summary.contains("fitted")) << json;
+  ASSERT_FALSE(summary["fitted"].empty()) << json;
+  EXPECT_EQ(summary["fitted"].begin().key(), "particle_friction") << json;
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_run.h"
 #include "silosense/io/snapshot_file.h"
 
@@ -51,7 +53,14 @@ TEST(CliImport, ImportThenInspectJson) {
   // Grains of radius 0.02 on rings of 0.3 and 0.4 m around the shifted axis (exact values are
   // checked against h5py in apps_snapshot_h5py_test).
   EXPECT_THAT(js.out, HasSubstr("\"bounding_box_m\": {"));
-  EXPECT_THAT(js.out, HasSubstr("\"min\": [-0.4"));
+  const nlohmann::json info = nlohmann::json::parse(js.out);
+  bool min_x_on_outer_ring = false;  // a frame whose box starts at x = -0.4..-0.5
+  for (const auto& frame : info["frames"]) {
+    if (!frame["bounding_box_m"].is_object()) continue;
+    const double x = frame["bounding_box_m"]["min"][0];
+    min_x_on_outer_ring |= x <= -0.4 && x > -0.5;
+  }
+  EXPECT_TRUE(min_x_on_outer_ring) << js.out;
   // One scenario line per source file, escaped: a newline inside a JSON string is \n.
   EXPECT_THAT(js.out, HasSubstr("LAMMPS/LIGGGHTS dumps:\\n#   "));
 
