@@ -16,4 +16,4 @@ silosense_module(optimize
     src/search.cpp
     src/sensor_sampler.cpp
   DEPS silosense::io silosense::surface Eigen3::Eigen
-  PRIVATE_DEPS NLopt::nlopt fmt::fmt OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS CGAL::CGAL NLopt::nlopt fmt::fmt OpenMP::OpenMP_CXX)

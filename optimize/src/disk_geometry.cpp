@@ -1,9 +1,11 @@
 #include "disk_geometry.h"
 
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <numbers>
 #include <utility>
 
 namespace silosense::optimize::detail {
@@ -39,16 +41,6 @@ double triangle_disk_area(Vec2 a, Vec2 b, double r) {
     }
   }
   return area;
-}
-
-double circumcircle_excess(Vec2 a, Vec2 b, Vec2 c, Vec2 p) {
-  // In-circle determinant, positive when p is strictly inside the circle through a, b, c (ccw).
-  const double adx = a.x - p.x, ady = a.y - p.y;
-  const double bdx = b.x - p.x, bdy = b.y - p.y;
-  const double cdx = c.x - p.x, cdy = c.y - p.y;
-  return (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy) -
-         (bdx * bdx + bdy * bdy) * (adx * cdy - cdx * ady) +
-         (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
 }
 
 }  // namespace
@@ -106,45 +98,66 @@ std::vector<double> voronoi_areas_in_disk(const std::vector<Vec2>& sites, double
   return areas;
 }
 
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// The kernel with an in-circle test that says "outside" for a point within `tolerance` of the
+// circle. Rings placed with cos/sin (sensor rings, the TIN's wall ring) are cocircular up to
+// rounding; with this test CGAL never flips an edge for such a tie, so a tie keeps the edges of
+// the points inserted first, in index order, whatever the rounding says.
+struct RoundingTolerantKernel : Kernel {
+  struct Side_of_oriented_circle_2 {
+    double tolerance;
+    CGAL::Oriented_side operator()(const Point_2& a, const Point_2& b, const Point_2& c, const Point_2& p) const {
+      // Positive when p is inside the circle through a, b, c (counter-clockwise).
+      const double adx = a.x() - p.x(), ady = a.y() - p.y();
+      const double bdx = b.x() - p.x(), bdy = b.y() - p.y();
+      const double cdx = c.x() - p.x(), cdy = c.y() - p.y();
+      const double det = (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy) -
+                         (bdx * bdx + bdy * bdy) * (adx * cdy - cdx * ady) +
+                         (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
+      return det > tolerance ? CGAL::ON_POSITIVE_SIDE : CGAL::ON_NEGATIVE_SIDE;
+    }
+  };
+  double tolerance = 0.0;
+  Side_of_oriented_circle_2 side_of_oriented_circle_2_object() const { return {tolerance}; }
+};
+
+}  // namespace
+
 std::vector<Triangle> delaunay(const std::vector<Vec2>& points) {
-  const int n = static_cast<int>(points.size());
+  using Vertex = CGAL::Triangulation_vertex_base_with_info_2<int, RoundingTolerantKernel>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vertex>;
+  using Delaunay = CGAL::Delaunay_triangulation_2<RoundingTolerantKernel, Tds>;
   double lo_x = points[0].x, hi_x = lo_x, lo_y = points[0].y, hi_y = lo_y;
-  for (const Vec2& p : points) {
+  std::vector<std::pair<Kernel::Point_2, int>> sites;
+  sites.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec2& p = points[i];
     lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x);
     lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+    sites.emplace_back(Kernel::Point_2(p.x, p.y), static_cast<int>(i));
   }
   const double span = std::max(hi_x - lo_x, hi_y - lo_y);
-  const Vec2 mid{0.5 * (lo_x + hi_x), 0.5 * (lo_y + hi_y)};
-  // A super-triangle far enough out that its vertices never make a hull edge disappear.
-  std::vector<Vec2> pts = points;
-  const double big = 1e3 * span;
-  pts.push_back(mid + Vec2{-big, -big});
-  pts.push_back(mid + Vec2{big, -big});
-  pts.push_back(mid + Vec2{0.0, big});
-  std::vector<Triangle> tris{{n, n + 1, n + 2}};
-  const double tol = 1e-12 * span * span * span * span;
-  for (int p = 0; p < n; ++p) {
-    std::map<std::pair<int, int>, int> boundary;  // directed edge -> count
-    std::vector<Triangle> kept;
-    kept.reserve(tris.size() + 2);
-    for (const Triangle& t : tris) {
-      if (circumcircle_excess(pts[t[0]], pts[t[1]], pts[t[2]], pts[p]) > tol) {
-        for (int e = 0; e < 3; ++e) boundary[{t[e], t[(e + 1) % 3]}] += 1;
-      } else {
-        kept.push_back(t);
-      }
-    }
-    for (const auto& [edge, count] : boundary) {
-      // An edge shared by two removed triangles appears in both directions: interior, drop it.
-      if (boundary.count({edge.second, edge.first}) != 0) continue;
-      kept.push_back({edge.first, edge.second, p});
-    }
-    tris = std::move(kept);
+  RoundingTolerantKernel kernel;
+  kernel.tolerance = 1e-12 * span * span * span * span;  // the determinant scales as length^4
+  Delaunay dt(kernel);
+  for (const auto& [point, index] : sites) {  // in index order: that order breaks the ties
+    const std::size_t before = dt.number_of_vertices();
+    const auto v = dt.insert(point);
+    if (dt.number_of_vertices() > before) v->info() = index;  // a coincident point keeps the first
   }
   std::vector<Triangle> out;
-  for (const Triangle& t : tris) {
-    if (t[0] < n && t[1] < n && t[2] < n) out.push_back(t);
+  out.reserve(static_cast<std::size_t>(dt.number_of_faces()));
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    Triangle t{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
+    // Lowest index first (a rotation keeps the counter-clockwise order), then sorted: the result
+    // and the order callers sum over do not depend on CGAL's internal face order.
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    out.push_back(t);
   }
+  std::sort(out.begin(), out.end());
   return out;
 }
 

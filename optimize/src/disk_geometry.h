@@ -1,7 +1,7 @@
 #pragma once
 // Plane geometry on the silo floor, the disk of radius R about the origin: exact areas of convex
-// polygons clipped to the disk, Voronoi cells of the sensors inside it, and a small Delaunay
-// triangulation for the TIN estimator. Sizes are tens of points, so clarity beats speed.
+// polygons clipped to the disk, Voronoi cells of the sensors inside it, and the Delaunay
+// triangulation (CGAL) for the TIN estimator. Sizes are tens of points, so clarity beats speed.
 #include <array>
 #include <vector>
 
@@ -31,8 +31,12 @@ std::vector<Vec2> clip_half_plane(const std::vector<Vec2>& polygon, Vec2 normal,
 std::vector<double> voronoi_areas_in_disk(const std::vector<Vec2>& sites, double radius);
 
 using Triangle = std::array<int, 3>;  // counter-clockwise vertex indices
-// Delaunay triangulation (Bowyer-Watson) of the points, which must span a 2D region. Cocircular
-// points (the TIN's wall ring) are resolved arbitrarily but validly.
+// Delaunay triangulation of the points, which must span a 2D region: CGAL's
+// Delaunay_triangulation_2 (exact orientation tests, so the convex hull is always covered).
+// Points cocircular up to rounding (1e-12 of the span^4 in the in-circle determinant: the TIN's
+// wall ring, sensor rings) keep the edges of the points inserted first, in index order, as the
+// earlier Bowyer-Watson did. Triangles are counter-clockwise, lowest index first, in sorted
+// order. Coincident points share one vertex, with the first one's index.
 std::vector<Triangle> delaunay(const std::vector<Vec2>& points);
 
 }  // namespace silosense::optimize::detail
