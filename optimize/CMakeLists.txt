@@ -5,7 +5,6 @@ silosense_module(optimize
     src/estimator.cpp
     src/field_transform.cpp
     src/heuristics.cpp
-    src/json_value.cpp
     src/layout.cpp
     src/layout_file.cpp
     src/objective.cpp
@@ -17,4 +16,4 @@ silosense_module(optimize
     src/search.cpp
     src/sensor_sampler.cpp
   DEPS silosense::io silosense::surface Eigen3::Eigen
-  PRIVATE_DEPS NLopt::nlopt fmt::fmt OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS CGAL::CGAL NLopt::nlopt fmt::fmt OpenMP::OpenMP_CXX)
