@@ -1,7 +1,7 @@
 # dem: the discrete element engine (docs/dem_engine.md).
 silosense_module(dem
   SOURCES src/particle_store.cpp src/material.cpp src/wall.cpp src/hertz_mindlin.cpp
-          src/neighbor_list.cpp src/contact_history.cpp src/engine.cpp src/engine_report.cpp
+          src/neighbor_list.cpp src/thread_pool.cpp src/contact_history.cpp src/engine.cpp src/engine_report.cpp
           src/engine_silo.cpp src/engine_checkpoint.cpp src/floor_proximity.cpp src/silo_fill.cpp src/silo_spec.cpp
           src/silo_run.cpp src/silo_driver_state.cpp src/silo_scenario.cpp src/scenario.cpp
   DEPS silosense::io Eigen3::Eigen OpenMP::OpenMP_CXX

@@ -5,8 +5,6 @@
 #include <cmath>
 #include <numeric>
 
-#include <omp.h>
-
 #include "parallel_for.h"
 
 namespace silosense::dem {
@@ -75,34 +73,35 @@ void prefix(std::vector<std::uint32_t>& begin) {
 }
 
 // CSR rows 0..n-1 of what `visit(i, emit)` emits, in visit order, visiting each row once: each
-// thread appends its contiguous block of rows to its own buffer, and the buffers are copied
-// into place after the prefix sum. Same rows in the same order for any thread count.
+// chunk of rows appends to its own buffer, and the buffers are copied into place after the
+// prefix sum. Same rows in the same order for any thread count.
 template <class Visit>
 void build_csr(int threads, std::size_t n, Visit&& visit, std::vector<std::uint32_t>& begin,
                std::vector<std::uint32_t>& out) {
   begin.assign(n + 1, 0);
-  const int team = threads > 1 && n >= kMinParallel ? threads : 1;
-  std::vector<std::vector<std::uint32_t>> parts(static_cast<std::size_t>(team));
-  std::vector<std::size_t> part_first(static_cast<std::size_t>(team), n);
-#pragma omp parallel num_threads(team) if (team > 1)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    std::vector<std::uint32_t>& buf = parts[t];
+  const std::size_t chunks =
+      threads > 1 && n >= kMinParallel ? chunk_count(pool_team(threads), n) : 1;
+  std::vector<std::vector<std::uint32_t>> parts(chunks);
+  auto rows = [&](std::size_t c, std::size_t) {
+    const std::size_t lo = n * c / chunks, hi = n * (c + 1) / chunks;
+    std::vector<std::uint32_t>& buf = parts[c];
     buf.reserve(hi - lo);
-    part_first[t] = lo;
     for (std::size_t i = lo; i < hi; ++i) {
       const std::size_t before = buf.size();
       visit(i, [&](std::uint32_t j) { buf.push_back(j); });
       begin[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
     }
-  }
+  };
+  const PoolLoop loop = detail::pool_loop(chunks, rows);
+  run_pool_loops(threads, &loop, 1);
   prefix(begin);
   out.resize(begin[n]);
-  parallel_for(team, parts.size(), [&](std::size_t t) {
-    if (!parts[t].empty()) std::copy(parts[t].begin(), parts[t].end(), out.begin() + begin[part_first[t]]);
-  });
+  auto copy = [&](std::size_t c, std::size_t) {
+    if (!parts[c].empty())
+      std::copy(parts[c].begin(), parts[c].end(), out.begin() + begin[n * c / chunks]);
+  };
+  const PoolLoop place = detail::pool_loop(chunks, copy);
+  run_pool_loops(threads, &place, 1);
 }
 
 }  // namespace

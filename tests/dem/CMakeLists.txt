@@ -17,3 +17,5 @@ silosense_test(dem_cell_order_tests SOURCES cell_order_test.cpp LIBS silosense::
 target_include_directories(dem_cell_order_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 silosense_test(dem_thread_shares_tests SOURCES thread_shares_test.cpp LIBS silosense::dem LABEL unit)
 target_include_directories(dem_thread_shares_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+silosense_test(dem_thread_pool_tests SOURCES thread_pool_test.cpp LIBS silosense::dem LABEL unit)
+target_include_directories(dem_thread_pool_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)

@@ -39,15 +39,22 @@ TEST(ThreadShares, UnevenSplitCoversEveryItemOnce) {
   for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + 1 + i % 7;
   auto work = [&](std::size_t i) { return prefix[i]; };
   dem::ThreadShares a, b;
-  a.share = {0.8, 0.2};
+  a.share = {0.75, 0.25};
   b.share = {0.3, 0.7};
+  // The first thread starts on the chunks of 75 % of the first loop's work: they end there.
+  const std::size_t chunks = dem::chunk_count(2, n);
+  const std::vector<std::size_t> start = dem::first_chunks(a, chunks);
+  ASSERT_EQ(start.size(), 3u);
+  EXPECT_EQ(start[0], 0u);
+  EXPECT_EQ(start[2], chunks);
+  const std::size_t end0 = dem::work_fraction_start(
+      n, static_cast<double>(start[1]) / static_cast<double>(chunks), work);
+  EXPECT_NEAR(static_cast<double>(prefix[end0]) / static_cast<double>(prefix[n]), 0.75, 1e-3);
   std::vector<int> first(n, 0), second(n, 0);
-  std::vector<std::size_t> ends(2, 0);
   dem::parallel_two_loops_weighted(
       2, n, work,
       [&](std::size_t lo, std::size_t hi) {
         for (std::size_t i = lo; i < hi; ++i) ++first[i];
-        ends[lo == 0 ? 0 : 1] = hi;
       },
       work,
       [&](std::size_t lo, std::size_t hi) {
@@ -58,9 +65,6 @@ TEST(ThreadShares, UnevenSplitCoversEveryItemOnce) {
     ASSERT_EQ(first[i], 1) << i;
     ASSERT_EQ(second[i], 1) << i;
   }
-  // The first thread's range ends where 80 % of the first loop's work is done.
-  EXPECT_EQ(ends[1], n);
-  EXPECT_NEAR(static_cast<double>(prefix[ends[0]]) / static_cast<double>(prefix[n]), 0.8, 1e-3);
 }
 
 // parallel_block_sum (the energy guard's sums) gives the same bits on 1, 2 and 3 threads: terms
