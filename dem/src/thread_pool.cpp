@@ -1,5 +1,6 @@
 #include "thread_pool.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -86,7 +87,7 @@ class Pool {
     for (std::thread& w : workers_) w.join();
   }
 
-  std::size_t run(std::size_t team, const PoolLoop* loops, std::size_t count) {
+  std::size_t run(std::size_t team, const PoolLoop* loops, std::size_t count, bool follow_load) {
     std::unique_lock<std::mutex> lock(busy_, std::defer_lock);
     if (team <= 1 || t_in_pool || !lock.try_lock()) {
       for (std::size_t l = 0; l < count; ++l) serial(loops[l]);
@@ -96,19 +97,35 @@ class Pool {
     struct Reset {
       ~Reset() { t_in_pool = false; }
     } reset;
-    while (workers_.size() + 1 < team) {
-      const std::size_t t = workers_.size() + 1;
-      workers_.emplace_back([this, t, seen = epoch_.load()] { work(t, seen); });
+    const double start = follow_load ? seconds() : 0.0;
+    const bool use_team = !follow_load || governor_.use_team(start);
+    std::size_t chunks = 0;
+    for (std::size_t l = 0; l < count; ++l) chunks += loops[l].chunks;
+    if (!use_team) {
+      for (std::size_t l = 0; l < count; ++l) serial(loops[l]);
+    } else {
+      while (workers_.size() + 1 < team) {
+        const std::size_t t = workers_.size() + 1;
+        workers_.emplace_back([this, t, seen = epoch_.load()] { work(t, seen); });
+      }
+      for (std::size_t l = 0; l < count && !error_; ++l) run_loop(team, loops[l]);
+      if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
     }
-    for (std::size_t l = 0; l < count && !error_; ++l) run_loop(team, loops[l]);
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-    return team;
+    if (follow_load) {
+      const double now = seconds();
+      governor_.record(now, now - start, chunks);
+    }
+    return use_team ? team : 1;
   }
 
  private:
   static void serial(const PoolLoop& loop) {
     for (std::size_t c = 0; c < loop.chunks; ++c) loop.run(loop.context, c, 0);
     if (loop.ran) loop.ran[0] = loop.chunks;
+  }
+
+  static double seconds() {
+    return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
   }
 
   void run_loop(std::size_t team, const PoolLoop& loop) {
@@ -174,6 +191,7 @@ class Pool {
   }
 
   std::mutex busy_;  // held by the thread running loops
+  TeamGovernor governor_;
   std::vector<std::thread> workers_;
   std::atomic<std::uint32_t> epoch_{0};  // the number of the running loop; workers sleep on it
   std::atomic<std::uint64_t> team_{0};   // epoch << 32 | team size
@@ -187,8 +205,43 @@ class Pool {
 
 }  // namespace
 
-std::size_t run_pool_loops(int threads, const PoolLoop* loops, std::size_t count) {
-  return Pool::instance().run(pool_team(threads), loops, count);
+bool TeamGovernor::use_team(double now) {
+  if (!trying_ && now >= try_at_) {
+    trying_ = true;
+    wall_ = chunks_ = 0.0;
+  }
+  return trying_ ? !team_ : team_;
+}
+
+void TeamGovernor::record(double now, double wall, std::size_t chunks) {
+  wall_ += wall;
+  chunks_ += static_cast<double>(chunks);
+  if (wall_ < kWindowS) return;
+  const double cost = wall_ / chunks_;
+  wall_ = chunks_ = 0.0;
+  if (!trying_) {
+    // After the first window, or when the load seems to have changed, try the other way next.
+    if (try_at_ == kNever || cost > kChange * cost_) {
+      try_at_ = now;
+      wait_ = kFirstWaitS;
+    }
+    cost_ = cost;
+    return;
+  }
+  trying_ = false;
+  if (cost < kMargin * cost_) {
+    team_ = !team_;
+    cost_ = cost;
+    wait_ = kFirstWaitS;
+  } else {
+    wait_ = std::min(2.0 * wait_, kMaxWaitS);
+  }
+  try_at_ = now + wait_;
+}
+
+std::size_t run_pool_loops(int threads, const PoolLoop* loops, std::size_t count,
+                           bool follow_load) {
+  return Pool::instance().run(pool_team(threads), loops, count, follow_load);
 }
 
 }  // namespace silosense::dem

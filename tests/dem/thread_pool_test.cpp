@@ -52,7 +52,7 @@ TEST(ThreadPool, EveryChunkOnceInOrderOfLoops) {
       };
       std::vector<std::size_t> ran(team, 0);
       const dem::PoolLoop loops[2] = {loop_of(chunks, first, ran.data()), loop_of(chunks, second)};
-      const std::size_t used = dem::run_pool_loops(threads, loops, 2);
+      const std::size_t used = dem::run_pool_loops(threads, loops, 2, false);
       ASSERT_EQ(used, team) << threads;
       std::size_t total = 0;
       for (std::size_t r : ran) total += r;
@@ -80,7 +80,7 @@ TEST(ThreadPool, OthersTakeTheRangeOfAHeldUpThread) {
   };
   std::vector<std::size_t> ran(2, 0);
   const dem::PoolLoop loop = loop_of(chunks, f, ran.data());
-  ASSERT_EQ(dem::run_pool_loops(2, &loop, 1), 2u);
+  ASSERT_EQ(dem::run_pool_loops(2, &loop, 1, false), 2u);
   ASSERT_TRUE(started.load()) << "thread 1 never ran";
   EXPECT_EQ(ran[0], chunks - 1);
   EXPECT_EQ(ran[1], 1u);
@@ -97,10 +97,10 @@ TEST(ThreadPool, NestedAndConcurrentLoopsRunOnTheirCaller) {
       ++inner_total;
     };
     const dem::PoolLoop loop = loop_of(10, inner, ran.data());
-    if (dem::run_pool_loops(2, &loop, 1) != 1) inner_parallel = true;
+    if (dem::run_pool_loops(2, &loop, 1, false) != 1) inner_parallel = true;
   };
   const dem::PoolLoop loop = loop_of(8, outer);
-  dem::run_pool_loops(2, &loop, 1);
+  dem::run_pool_loops(2, &loop, 1, false);
   EXPECT_EQ(inner_total.load(), 80);
   EXPECT_FALSE(inner_parallel.load());
 
@@ -129,11 +129,11 @@ TEST(ThreadPool, ChunkExceptionReachesTheCaller) {
   };
   auto next = [&](std::size_t, std::size_t) { ++after; };
   const dem::PoolLoop loops[2] = {loop_of(64, throwing), loop_of(64, next)};
-  EXPECT_THROW(dem::run_pool_loops(2, loops, 2), std::runtime_error);
+  EXPECT_THROW(dem::run_pool_loops(2, loops, 2, false), std::runtime_error);
   EXPECT_EQ(count.load(), 64);
   EXPECT_EQ(after.load(), 0);
   const dem::PoolLoop again = loop_of(64, next);
-  EXPECT_EQ(dem::run_pool_loops(2, &again, 1), 2u);
+  EXPECT_EQ(dem::run_pool_loops(2, &again, 1, false), 2u);
   EXPECT_EQ(after.load(), 64);
 }
 
@@ -152,4 +152,31 @@ TEST(ThreadPool, ParallelForAndMaxMatchSerial) {
     for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(hits[i], 1) << i;
     EXPECT_EQ(dem::parallel_max(threads, n, [&](std::size_t i) { return x[i]; }), serial);
   }
+}
+
+// The governor keeps the team while it is the faster way, runs loops alone while that is (the
+// busy machine of a 2-thread run), and comes back to the team within kMaxWaitS and a window or
+// two once the team is faster again; the tries of the other way cost a few percent of the time.
+TEST(TeamGovernor, FollowsTheFasterWay) {
+  dem::TeamGovernor g;
+  double now = 0.0;
+  // Runs jobs of 32 chunks for `duration`, each taking `team` or `alone` seconds; returns the
+  // fraction of the time spent alone.
+  auto jobs = [&](double team, double alone, double duration) {
+    double spent_alone = 0.0;
+    for (const double end = now + duration; now < end;) {
+      const double wall = g.use_team(now) ? team : alone;
+      if (wall == alone) spent_alone += wall;
+      now += wall;
+      g.record(now, wall, 32);
+    }
+    return spent_alone / duration;
+  };
+  EXPECT_LT(jobs(1e-3, 1.8e-3, 10.0), 0.03);  // an idle machine: the team, alone 1.8x slower
+  EXPECT_TRUE(g.use_team(now));
+  EXPECT_GT(jobs(2.5e-3, 2e-3, 10.0), 0.9);  // a busy one: alone
+  EXPECT_FALSE(g.use_team(now));
+  jobs(1e-3, 1.8e-3, dem::TeamGovernor::kMaxWaitS + 2 * dem::TeamGovernor::kWindowS + 0.01);
+  EXPECT_TRUE(g.use_team(now));
+  EXPECT_LT(jobs(1e-3, 1.8e-3, 10.0), 0.03);
 }
