@@ -8,6 +8,19 @@
 // packing is the same; times the three on 1 thread in ROUNDS (3) interleaved rounds and prints the
 // CPU time per particle-step of each, their best and the spread (target: 20 %). ONLY_TILES (1, 2 or
 // 4) builds and times that tiling alone, for a profiler.
+//
+// dem_throughput --load [BUSY] [PARTICLES] [STEPS] [ROUNDS] [SETTLE_S]: settles a bed of
+// PARTICLES (5,000) grains, starts BUSY (default: one per core this process may run on)
+// single-threaded busy processes, and times STEPS (500) steps on 1 and 2 threads beside them and
+// with them stopped, in ROUNDS (5) interleaved rounds; prints the best and the median of each
+// and the ratios 2 threads / 1 thread and loaded / quiet. The busy processes end with the bench,
+// on Ctrl-C too.
+#include <sched.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +31,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "silosense/dem/engine.h"
 #include "silosense/io/snapshot.h"
@@ -205,9 +219,117 @@ int scaling(int steps, double settle_s, int rounds, int only_tiles) {
   return 0;
 }
 
+// The busy processes of --load: stopped (SIGSTOP) for the quiet runs, killed at the end or on
+// SIGINT / SIGTERM (and by the kernel should the bench die: PR_SET_PDEATHSIG).
+std::vector<pid_t> g_busy;
+
+void kill_busy() {
+  for (pid_t p : g_busy) kill(p, SIGKILL);
+  for (pid_t p : g_busy) waitpid(p, nullptr, 0);
+  g_busy.clear();
+}
+
+void on_signal(int sig) {
+  for (pid_t p : g_busy) kill(p, SIGKILL);  // async-signal-safe; the kernel reaps them on exit
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+void start_busy(int count) {
+  const pid_t parent = getpid();
+  for (int k = 0; k < count; ++k) {
+    const pid_t p = fork();
+    if (p < 0) throw std::runtime_error("fork failed: cannot start the busy processes");
+    if (p == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(0);
+      volatile unsigned long spin = 0;
+      for (;;) spin = spin + 1;
+    }
+    g_busy.push_back(p);
+  }
+}
+
+void signal_busy(int sig) {
+  for (pid_t p : g_busy) kill(p, sig);
+}
+
+int usable_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  return std::max(1, CPU_COUNT(&set));
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// 1 and 2 threads, quiet and beside `busy` busy processes, in interleaved rounds: each round
+// runs the four in an order rotated from the last, so a slow minute of a shared machine falls on
+// each alike. Wall-clock rates, since a thread count's cost under load is the wall time.
+int load(int busy, int count, int steps, int rounds, double settle_s) {
+  Engine e = settled_bed(count, 2, settle_s, 0.1);
+  std::printf("bed: %zu particles, %zu contacts; %d busy processes on %d cores, %d steps a run\n",
+              e.particle_count(), e.contact_count(), busy, usable_cores(), steps);
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  start_busy(busy);
+  signal_busy(SIGSTOP);
+  struct Case {
+    const char* name;
+    int threads;
+    bool loaded;
+    std::vector<double> rates;
+  };
+  std::vector<Case> cases = {{"quiet, 1 thread ", 1, false, {}},
+                             {"quiet, 2 threads", 2, false, {}},
+                             {"load,  1 thread ", 1, true, {}},
+                             {"load,  2 threads", 2, true, {}}};
+  for (int r = 0; r < rounds; ++r) {
+    std::printf("round %d:", r + 1);
+    for (std::size_t q = 0; q < cases.size(); ++q) {
+      Case& c = cases[(q + static_cast<std::size_t>(r)) % cases.size()];
+      signal_busy(c.loaded ? SIGCONT : SIGSTOP);
+      if (c.loaded) usleep(20000);  // let the scheduler spread the busy processes
+      e.set_threads(c.threads);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < steps; ++k) e.step();
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      c.rates.push_back(static_cast<double>(e.particle_count()) * steps / s);
+      std::printf("  %s %.3g", c.name, c.rates.back());
+      std::fflush(stdout);
+    }
+    std::printf("  (load average %.1f)\n", [] {
+      double avg[1] = {0.0};
+      return getloadavg(avg, 1) == 1 ? avg[0] : 0.0;
+    }());
+  }
+  kill_busy();
+  std::printf("particle-steps/s over %d rounds, best and median:\n", rounds);
+  for (const Case& c : cases) {
+    std::printf("  %s  best %.3g  median %.3g\n", c.name,
+                *std::max_element(c.rates.begin(), c.rates.end()), median(c.rates));
+  }
+  auto ratio = [&](std::size_t a, std::size_t b) {
+    std::vector<double> per_round(cases[a].rates.size());
+    for (std::size_t k = 0; k < per_round.size(); ++k)
+      per_round[k] = cases[a].rates[k] / cases[b].rates[k];
+    return median(per_round);
+  };
+  std::printf(
+      "median of the rounds' ratios: 2 threads / 1 thread %.2f quiet, %.2f beside %d busy; "
+      "loaded / quiet %.2f on 1 thread, %.2f on 2\n",
+      ratio(1, 0), ratio(3, 2), busy, ratio(2, 0), ratio(3, 1));
+  return 0;
+}
+
 constexpr const char* kUsage =
     "usage: dem_throughput [PARTICLES] [STEPS] [SETTLE_THREADS] [SETTLE_S]\n"
-    "       dem_throughput --scaling [STEPS] [SETTLE_S] [ROUNDS] [ONLY_TILES: 1, 2 or 4]\n";
+    "       dem_throughput --scaling [STEPS] [SETTLE_S] [ROUNDS] [ONLY_TILES: 1, 2 or 4]\n"
+    "       dem_throughput --load [BUSY] [PARTICLES] [STEPS] [ROUNDS] [SETTLE_S]\n";
 
 // argv[k] as a positive number, or `fallback` when absent; anything else is a usage error.
 double positive_arg(int argc, char** argv, int k, double fallback, const char* what) {
@@ -239,6 +361,12 @@ int run(int argc, char** argv) {
                                   "\"");
     return scaling(count_arg(argc, argv, 2, 500, "STEPS"),
                    positive_arg(argc, argv, 3, 0.15, "SETTLE_S"), rounds, static_cast<int>(only));
+  }
+  if (argc > 1 && std::string(argv[1]) == "--load") {
+    return load(count_arg(argc, argv, 2, usable_cores(), "BUSY"),
+                count_arg(argc, argv, 3, 5000, "PARTICLES"), count_arg(argc, argv, 4, 500, "STEPS"),
+                count_arg(argc, argv, 5, 5, "ROUNDS"),
+                positive_arg(argc, argv, 6, 0.15, "SETTLE_S"));
   }
   const int count = count_arg(argc, argv, 1, 20000, "PARTICLES");
   const int steps = count_arg(argc, argv, 2, 2000, "STEPS");
