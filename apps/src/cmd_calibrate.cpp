@@ -11,6 +11,7 @@
 #include "calibrate/calibrator.h"
 #include "calibrate/silo_evaluator.h"
 #include "command.h"
+#include "run_settings_options.h"
 #include "silosense/io/errors.h"
 
 namespace silosense::app {
@@ -154,8 +155,7 @@ void add_calibrate_command(CLI::App& app, CommandAction& action) {
                 "continue the calibration logged in the folder: logged evaluations are replayed, "
                 "not rerun");
   cmd->add_flag("--keep-runs", args->keep_runs, "keep each evaluation's snapshot file in DIR/runs");
-  cmd->add_option("--threads", args->threads, "OpenMP threads per run (0: the scenario's)")
-      ->check(CLI::Range(0, 1024));
+  add_dem_threads_option(*cmd, args->threads, "OpenMP threads per run");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   cmd->callback([&action, args] { action = [args] { return run_calibrate(*args); }; });
 }

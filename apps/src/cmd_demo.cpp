@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "embedded_scenarios.h"
 #include "silosense/io/errors.h"
 
@@ -111,8 +112,7 @@ void add_demo_command(CLI::App& app, CommandAction& action) {
       "held-out side discharge): simulate, volume, evaluate the rules of thumb, optimize 1-4 "
       "sensors, report");
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "DEM threads (0: all cores)")
-      ->check(CLI::Range(0, 1024));
+  add_dem_threads_option(*cmd, args->threads, "DEM threads of the simulate steps");
   cmd->add_option("--max-sensors", args->max_sensors, "Largest sensor count searched")
       ->check(CLI::Range(1, 8))
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "silosense/io/version.h"
 #include "silosense/optimize/heuristics.h"
 #include "silosense/optimize/layout_file.h"
@@ -23,8 +24,7 @@ struct EvaluateArgs {
   std::vector<std::string> train;
   std::vector<std::string> layouts{"1/6D", "1/6D-pair", "center", "thesis-3", "thesis-18"};
   std::string sensors = "1";  // k of random:N layouts
-  double clearance_m = 0.0;
-  double spacing_m = 0.0;
+  optimize::MountConstraints constraints;
   bool json = false;
   bool per_snapshot = false;
 };
@@ -41,9 +41,7 @@ int run_evaluate(EvaluateArgs& a) {
   a.run.train_files = held_out ? a.train : a.surfaces;
   a.run.test_files = held_out ? a.surfaces : std::vector<std::string>{};
   const auto [k_lo, k_hi] = optimize::parse_sensor_range(a.sensors);
-  optimize::MountConstraints constraints;
-  constraints.wall_clearance_m = a.clearance_m;
-  constraints.min_spacing_m = a.spacing_m;
+  const optimize::MountConstraints& constraints = a.constraints;
   optimize::PreparedRun prepared = optimize::prepare_run(a.run);
   const optimize::Objective& objective = *prepared.objective;
   constraints.check(objective.silo_radius_m(), "evaluate").throw_if_any();
@@ -134,25 +132,8 @@ void add_evaluate_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--layout", args->layouts,
                   "layouts.json, 1/6D, 1/6D-pair, center, thesis-3, thesis-18 or random:N (repeatable)");
   cmd->add_option("--sensors", args->sensors, "Sensor count (or range) of random:N layouts")->capture_default_str();
-  cmd->add_option("--estimator", args->run.estimator, "mean, voronoi, tin, cone, learned, pod")->capture_default_str();
-  cmd->add_option("--objective", args->run.objective, "Aggregate: mean, rms, max, p95")->capture_default_str();
-  cmd->add_option("--scale", args->run.scale, "current or capacity")->capture_default_str();
-  cmd->add_option("--silo-height", args->run.silo_height_m, "Capacity height H [m]; default from the runs");
-  cmd->add_option("--sensor", args->run.sensor, "Sensor model: laser, plumb-bob, radar")->capture_default_str();
-  cmd->add_option("--footprint", args->run.footprint_radius_m, "Plumb-bob disc radius [m]")->capture_default_str();
-  cmd->add_option("--beam-deg", args->run.beam_half_angle_deg, "Radar beam half-angle [deg]")->capture_default_str();
-  cmd->add_option("--mount-height", args->run.mount_height_m, "Radar mount height [m]; default the silo height");
-  cmd->add_option("--noise-sigma", args->run.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
-  cmd->add_option("--noise-bias", args->run.noise_bias_m, "Sensor bias [m]")->capture_default_str();
-  cmd->add_option("--seed", args->run.seed, "Seed of noise and random layouts")->capture_default_str();
-  cmd->add_option("--gate-angles", args->run.gate_angles_deg, "Also present every run turned by these angles [deg]")->delimiter(',');
-  cmd->add_option("--gate-angle-count", args->run.gate_angle_count, "Present every run at N evenly spaced gate angles");
-  cmd->add_option("--threads", args->run.threads, "Threads reading the snapshots (footprint sensors)")->capture_default_str();
-  cmd->add_option("--frame-stride", args->run.frame_stride, "Use every N-th frame")->capture_default_str();
-  cmd->add_option("--repose-deg", args->run.repose_angle_deg, "Angle of repose for the cone estimator")->capture_default_str();
-  cmd->add_option("--tin-wall", args->run.tin_wall, "TIN wall model: nearest or cone")->capture_default_str();
-  cmd->add_option("--clearance", args->clearance_m, "Wall clearance for random layouts and feasibility [m]");
-  cmd->add_option("--spacing", args->spacing_m, "Minimum sensor spacing for random layouts [m]");
+  add_run_settings_options(*cmd, args->run, {.seed_help = "Seed of noise and random layouts"});
+  add_mount_constraint_options(*cmd, args->constraints);
   cmd->add_flag("--json", args->json, "Machine-readable output");
   cmd->add_flag("--per-snapshot", args->per_snapshot, "Include every snapshot's error in the JSON");
   cmd->callback([&action, args] { action = [args] { return run_evaluate(*args); }; });

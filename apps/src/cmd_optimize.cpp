@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "silosense/io/version.h"
 #include "silosense/optimize/heuristics.h"
 #include "silosense/optimize/layout_file.h"
@@ -17,17 +18,8 @@ namespace {
 
 struct OptimizeArgs {
   optimize::RunSettings run;
+  SearchArgs search;
   std::vector<std::string> extra_train;
-  std::string sensors = "1-4";
-  std::string global = "direct-l";
-  std::string local = "bobyqa";
-  double clearance_m = 0.0;
-  double spacing_m = 0.0;
-  std::vector<std::string> forbidden;
-  int symmetry = 1;
-  int random_starts = 4;
-  int local_evaluations = 400;
-  int global_evaluations_per_dim = 300;
   std::string output;
   bool json = false;
   bool per_snapshot = false;
@@ -43,20 +35,8 @@ void print_row(const std::string& label, const optimize::Evaluation& ev) {
 
 int run_optimize(OptimizeArgs& a) {
   for (auto& f : a.extra_train) a.run.train_files.push_back(f);
-  const auto [k_lo, k_hi] = optimize::parse_sensor_range(a.sensors);
-  optimize::SearchOptions search;
-  search.min_sensors = k_lo;
-  search.max_sensors = k_hi;
-  search.global = optimize::parse_global_algorithm(a.global);
-  search.local = optimize::parse_local_algorithm(a.local);
+  optimize::SearchOptions search = search_options(a.search);
   search.seed = a.run.seed;
-  search.constraints.wall_clearance_m = a.clearance_m;
-  search.constraints.min_spacing_m = a.spacing_m;
-  for (const auto& z : a.forbidden) search.constraints.forbidden.push_back(optimize::parse_forbidden_zone(z));
-  search.rotational_symmetry = a.symmetry;
-  search.random_starts = a.random_starts;
-  search.local_evaluations = a.local_evaluations;
-  search.global_evaluations_per_dim = a.global_evaluations_per_dim;
   search.sensor_model = a.run.sensor;
   if (!a.quiet) {
     search.callback = [](const optimize::SearchProgress& p) {
@@ -137,35 +117,8 @@ void add_optimize_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("surfaces", args->run.train_files, "Surface or snapshot files (.h5) of the training runs");
   cmd->add_option("--train", args->extra_train, "More training runs");
   cmd->add_option("--test", args->run.test_files, "Held-out runs the layouts are judged on");
-  cmd->add_option("--sensors", args->sensors, "Sensor count or range, e.g. 1-4")->capture_default_str();
-  cmd->add_option("--estimator", args->run.estimator, "mean, voronoi, tin, cone, learned, pod")->capture_default_str();
-  cmd->add_option("--objective", args->run.objective, "Aggregate minimised: mean, rms, max, p95")->capture_default_str();
-  cmd->add_option("--scale", args->run.scale, "Errors relative to the current volume or the capacity")->capture_default_str();
-  cmd->add_option("--silo-height", args->run.silo_height_m, "Capacity height H [m]; default from the runs");
-  cmd->add_option("--sensor", args->run.sensor, "Sensor model: laser, plumb-bob, radar")->capture_default_str();
-  cmd->add_option("--footprint", args->run.footprint_radius_m, "Plumb-bob disc radius [m]")->capture_default_str();
-  cmd->add_option("--beam-deg", args->run.beam_half_angle_deg, "Radar beam half-angle [deg]")->capture_default_str();
-  cmd->add_option("--mount-height", args->run.mount_height_m, "Radar mount height [m]; default the silo height");
-  cmd->add_option("--noise-sigma", args->run.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
-  cmd->add_option("--noise-bias", args->run.noise_bias_m, "Sensor bias [m]")->capture_default_str();
-  cmd->add_option("--seed", args->run.seed, "Seed of noise, random starts and stochastic searches")->capture_default_str();
-  cmd->add_option("--gate-angles", args->run.gate_angles_deg, "Also present every run turned by these angles [deg]")->delimiter(',');
-  cmd->add_option("--gate-angle-count", args->run.gate_angle_count, "Present every run at N evenly spaced gate angles");
-  cmd->add_option("--threads", args->run.threads, "Threads reading the snapshots (footprint sensors)")->capture_default_str();
-  cmd->add_option("--frame-stride", args->run.frame_stride, "Use every N-th frame")->capture_default_str();
-  cmd->add_option("--repose-deg", args->run.repose_angle_deg, "Angle of repose for the cone estimator")->capture_default_str();
-  cmd->add_option("--ridge", args->run.ridge_lambda, "Relative ridge penalty of learned/pod")->capture_default_str();
-  cmd->add_option("--pod-modes", args->run.pod_modes, "Surface modes of the pod estimator")->capture_default_str();
-  cmd->add_option("--tin-wall", args->run.tin_wall, "TIN wall model: nearest or cone")->capture_default_str();
-  cmd->add_option("--global", args->global, "direct-l, crs2, isres, mlsl, none")->capture_default_str();
-  cmd->add_option("--local", args->local, "bobyqa, cobyla, none")->capture_default_str();
-  cmd->add_option("--clearance", args->clearance_m, "Minimum distance of a sensor from the wall [m]")->capture_default_str();
-  cmd->add_option("--spacing", args->spacing_m, "Minimum distance between sensors [m]")->capture_default_str();
-  cmd->add_option("--forbid", args->forbidden, "Forbidden zone x,y,radius [m] (repeatable)");
-  cmd->add_option("--symmetry", args->symmetry, "Rotational symmetry of the set: 1 none, n n-fold, 0 axisymmetric")->capture_default_str();
-  cmd->add_option("--random-starts", args->random_starts, "Local polishes from random layouts")->capture_default_str();
-  cmd->add_option("--local-evaluations", args->local_evaluations, "Budget per local polish")->capture_default_str();
-  cmd->add_option("--global-evaluations", args->global_evaluations_per_dim, "Global budget per search dimension")->capture_default_str();
+  add_run_settings_options(*cmd, args->run, {.seed_help = "Seed of noise, random starts and stochastic searches"});
+  add_search_options(*cmd, args->search);
   cmd->add_option("-o,--output", args->output, "Write the layouts (JSON) here");
   cmd->add_flag("--json", args->json, "Print the JSON document instead of the table");
   cmd->add_flag("--per-snapshot", args->per_snapshot, "Include every snapshot's error in the JSON");

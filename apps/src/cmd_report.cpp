@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "report/report.h"
 
 namespace silosense::app {
@@ -42,17 +43,8 @@ void add_report_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--layouts", args->layouts, "layouts.json written by `silosense optimize`");
   cmd->add_option("-o,--out", o.out_dir, "Output folder (index.html, report.md, tables/, plots/)")->required();
   cmd->add_option("--title", o.title, "Page title")->capture_default_str();
-  cmd->add_option("--estimator", o.settings.estimator, "mean, voronoi, tin, cone, learned, pod")->capture_default_str();
-  cmd->add_option("--objective", o.settings.objective, "Aggregate: mean, rms, max, p95")->capture_default_str();
-  cmd->add_option("--silo-height", o.settings.silo_height_m, "Capacity height H [m]; default from the runs");
-  cmd->add_option("--sensor", o.settings.sensor, "Sensor model: laser, plumb-bob, radar")->capture_default_str();
-  cmd->add_option("--footprint", o.settings.footprint_radius_m, "Plumb-bob disc radius [m]")->capture_default_str();
-  cmd->add_option("--beam-deg", o.settings.beam_half_angle_deg, "Radar beam half-angle [deg]")->capture_default_str();
-  cmd->add_option("--noise-sigma", o.settings.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
-  cmd->add_option("--noise-bias", o.settings.noise_bias_m, "Sensor bias [m]")->capture_default_str();
-  cmd->add_option("--seed", o.settings.seed, "Seed of noise and random layouts")->capture_default_str();
-  cmd->add_option("--frame-stride", o.settings.frame_stride, "Use every N-th frame")->capture_default_str();
-  cmd->add_option("--repose-deg", o.settings.repose_angle_deg, "Angle of repose for the cone estimator")->capture_default_str();
+  add_run_settings_options(*cmd, o.settings,
+                           {.scale = false, .gate_angles = false, .seed_help = "Seed of noise and random layouts"});
   cmd->add_option("--random-draws", o.random_draws, "Random layouts per sensor count")->capture_default_str();
   cmd->add_option("--maps", o.max_map_snapshots, "Height maps per scenario")->capture_default_str();
   cmd->add_option("--sections", o.max_section_snapshots, "Cross-section curves per scenario")->capture_default_str();

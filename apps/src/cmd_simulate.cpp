@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "progress.h"
 #include "silosense/dem/silo_run.h"
 #include "silosense/io/checkpoint_file.h"
@@ -132,8 +133,7 @@ void add_simulate_command(CLI::App& app, CommandAction& action) {
                   "continue the run a checkpoint holds (after a crash or a kill); frames and "
                   "history continue in its run file, and the result equals an uninterrupted run")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--threads", args->threads, "OpenMP threads (0: the scenario's run.threads)")
-      ->check(CLI::Range(0, 1024));
+  add_dem_threads_option(*cmd, args->threads);
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   cmd->callback([&action, args] { action = [args] { return run_simulate(*args); }; });
 }

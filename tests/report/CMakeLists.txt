@@ -12,7 +12,7 @@ endif()
 # One program, so the synthetic runs, the search and the report are built once for all its tests.
 silosense_test(report_regression_tests
   SOURCES test_report.cpp test_report_cli.cpp ${PROJECT_SOURCE_DIR}/apps/src/cmd_report.cpp
-          ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp
+          ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp ${PROJECT_SOURCE_DIR}/apps/src/run_settings_options.cpp
   LIBS ${report_libs}
   LABEL regression)
 if(TARGET report_regression_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out

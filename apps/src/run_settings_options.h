@@ -1,0 +1,59 @@
+#pragma once
+// The option blocks that several commands share, bound directly to the library's option structs
+// (optimize::RunSettings, optimize::SearchOptions, optimize::MountConstraints), so that every
+// default lives in one place: the struct's default member initialisers. `--help` shows them.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "silosense/optimize/run_settings.h"
+#include "silosense/optimize/search.h"
+
+namespace silosense::app {
+
+// Which RunSettings options a command takes beyond the estimator and sensor-model ones
+// (--estimator, --objective, --silo-height, --repose-deg, --ridge, --pod-modes, --tin-wall,
+// --sensor, --footprint, --beam-deg, --mount-height, --noise-sigma, --noise-bias, --seed,
+// --frame-stride, --threads), which every command given a RunSettings takes.
+struct RunSettingsOptionSet {
+  bool scale = true;        // --scale
+  bool gate_angles = true;  // --gate-angles, --gate-angle-count
+  std::string seed_help = "Seed of the sensor noise";
+};
+
+void add_run_settings_options(CLI::App& cmd, optimize::RunSettings& settings,
+                              const RunSettingsOptionSet& which = {});
+
+// --clearance and --spacing; --forbid too when `forbidden` is given (parse with
+// forbidden_zones()).
+void add_mount_constraint_options(CLI::App& cmd, optimize::MountConstraints& constraints,
+                                  std::vector<std::string>* forbidden = nullptr);
+// Each "x,y,r" of --forbid as a zone; throws io::InputError naming a bad one.
+std::vector<optimize::ForbiddenZone> forbidden_zones(const std::vector<std::string>& texts);
+
+// The search options of `optimize`. The ones given as text (sensor range, algorithm names,
+// forbidden zones) start as the text of SearchOptions' defaults and are parsed by
+// search_options(), so that bad input is an io::InputError (exit 2) naming the option.
+struct SearchArgs {
+  optimize::SearchOptions options;
+  std::string sensors = sensor_range_text(options);
+  std::string global = optimize::algorithm_name(options.global);
+  std::string local = optimize::algorithm_name(options.local);
+  std::vector<std::string> forbidden;
+
+  // "1-4", or "3" when min and max agree.
+  static std::string sensor_range_text(const optimize::SearchOptions& o);
+};
+
+// --sensors, --global, --local, --global-restarts, --global-evaluations, --local-evaluations,
+// --random-starts, --symmetry and the mount constraints.
+void add_search_options(CLI::App& cmd, SearchArgs& args);
+// The options with the text ones parsed in; throws io::InputError.
+optimize::SearchOptions search_options(const SearchArgs& args);
+
+// --threads of the commands that run the DEM (simulate, calibrate, demo): 0 keeps the scenario's
+// run.threads (whose own default, 0, is all cores).
+void add_dem_threads_option(CLI::App& cmd, int& threads, const std::string& what = "OpenMP threads");
+
+}  // namespace silosense::app
