@@ -23,13 +23,15 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 struct SensorsArgs {
   std::string input;
   std::vector<std::string> at;
-  std::string type = "laser";
-  double footprint_m = 0.05;
-  double mount_height_m = 0.0;
+  // Defaults from surface::SensorSpec and NoiseSpec; the beam half-angle is the command's own
+  // (SensorSpec's is 0; a test keeps it equal to optimize::RunSettings').
+  std::string type{surface::to_string(surface::SensorSpec{}.type)};
+  double footprint_m = surface::SensorSpec{}.footprint_radius_m;
+  double mount_height_m = 0.0;  // 0: the silo height
   double half_angle_deg = 5.0;
-  double sigma_m = 0.0;
-  double bias_m = 0.0;
-  std::uint64_t seed = 0;
+  double sigma_m = surface::NoiseSpec{}.sigma_m;
+  double bias_m = surface::NoiseSpec{}.bias_m;
+  std::uint64_t seed = surface::NoiseSpec{}.seed;  // sensor k draws with seed + k
   bool json = false;
 };
 
@@ -172,9 +174,11 @@ void add_sensors_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--half-angle", args->half_angle_deg, "Radar beam half-angle [degrees]")
       ->capture_default_str()->check(CLI::Range(0.0, 89.0));
   cmd->add_option("--sigma", args->sigma_m, "Gaussian noise standard deviation [m]")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--bias", args->bias_m, "Constant bias added to every reading [m]");
-  cmd->add_option("--seed", args->seed, "Noise seed (sensor k uses seed + k, frame i draw i)");
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--bias", args->bias_m, "Constant bias added to every reading [m]")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Noise seed (sensor k uses seed + k, frame i draw i)")
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "Machine-readable output on stdout");
   cmd->callback([&action, args] { action = [args] { return run_sensors(*args); }; });
 }

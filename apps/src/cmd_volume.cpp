@@ -23,9 +23,7 @@ struct VolumeArgs {
   std::string output;
   std::string mesh_dir;
   bool json = false;
-  double spacing_m = 0.0;
-  double spacing_fraction = 0.25;
-  double smoothing_m = 0.0;
+  surface::VolumeOptions options;  // grid spacing and smoothing scale bound to the options
   bool keep_in_flight = false;
   bool ignore_outside = false;
 };
@@ -68,12 +66,9 @@ int run_volume(const VolumeArgs& a) {
     throw io::InputError(fmt::format("{}: no silo geometry (/silo); the volume inside the wall "
                                      "needs the silo radius and floor height", a.run));
   }
-  surface::VolumeOptions options;
-  options.grid.spacing_m = a.spacing_m;
-  options.grid.spacing_fraction = a.spacing_fraction;
-  options.smoothing_scale_m = a.smoothing_m;
-  options.bed.exclude_in_flight = !a.keep_in_flight;
-  options.bed.reject_outside = !a.ignore_outside;
+  surface::VolumeOptions options = a.options;
+  if (a.keep_in_flight) options.bed.exclude_in_flight = false;
+  if (a.ignore_outside) options.bed.reject_outside = false;
 
   std::unique_ptr<surface::SurfaceWriter> writer;
   if (!a.output.empty())
@@ -135,12 +130,12 @@ void add_volume_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--mesh-dir", args->mesh_dir,
                   "Write each frame's TIN as DIR/frame_NNNNNN.ply (ParaView, CloudCompare)");
   cmd->add_flag("--json", args->json, "Machine-readable output on stdout");
-  cmd->add_option("--spacing", args->spacing_m, "Grid spacing [m] (default: a fraction of the "
+  cmd->add_option("--spacing", args->options.grid.spacing_m, "Grid spacing [m] (default: a fraction of the "
                   "smallest radius)")->check(CLI::PositiveNumber);
-  cmd->add_option("--spacing-fraction", args->spacing_fraction,
+  cmd->add_option("--spacing-fraction", args->options.grid.spacing_fraction,
                   "Grid spacing as a fraction of the smallest radius")
       ->capture_default_str()->check(CLI::Range(0.01, 10.0));
-  cmd->add_option("--smoothing", args->smoothing_m,
+  cmd->add_option("--smoothing", args->options.smoothing_scale_m,
                   "Scale [m] of the smoothed-surface volume (default: one mean diameter)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--keep-in-flight", args->keep_in_flight,
