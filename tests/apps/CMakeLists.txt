@@ -10,6 +10,12 @@ silosense_test(apps_snapshot_h5py_test SOURCES test_snapshot_h5py.cpp
 if(TARGET apps_snapshot_h5py_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(apps_snapshot_h5py_test silosense)
 endif()
+# --help of optimize, evaluate, report and sensors shows the library structs' defaults.
+silosense_test(apps_cli_defaults_test SOURCES test_cli_defaults.cpp
+               LIBS silosense::optimize silosense::surface fmt::fmt LABEL unit)
+if(TARGET apps_cli_defaults_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(apps_cli_defaults_test silosense)
+endif()
 # Kill-and-resume of a small silo run (SIGKILL, then simulate --resume).
 silosense_test(apps_simulate_resume_test SOURCES test_simulate_resume.cpp
                LIBS silosense::io LABEL regression TIMEOUT 600)
