@@ -28,6 +28,9 @@ function(silosense_test name)
     SILOSENSE_PYTHON="${SILOSENSE_DEBIAN_PYTHON}")
   silosense_warnings(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  # Scratch files go under the build tree, so two trees testing at once never share a path.
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+                       ENVIRONMENT "TMPDIR=${PROJECT_BINARY_DIR}/tmp"
                        DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()

@@ -1,9 +1,13 @@
 #include "silo_fill.h"
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <unordered_map>
+
+#include "silosense/io/errors.h"
 
 namespace silosense::scenario {
 
@@ -90,6 +94,59 @@ std::vector<PlacedSphere> place_random_in_cylinder(double R, double z_min, doubl
     }
   }
   return placed;
+}
+
+const dem::Material& find_material(const dem::SystemSpec& spec, const std::string& name) {
+  for (const auto& m : spec.materials)
+    if (m.name == name) return m;
+  throw io::InputError(fmt::format("material \"{}\" is not defined", name));
+}
+
+std::vector<double> draw_radii(const FillSpec& f, double R, double& scale, Rng& rng) {
+  std::size_t n = f.particles > 0 ? static_cast<std::size_t>(f.particles)
+                                  : grains_for_fill(R, f.height_m, f.porosity, f.radius_min_m,
+                                                    f.radius_max_m);
+  std::vector<double> radii(n);
+  for (auto& r : radii) r = rng.uniform(f.radius_min_m, f.radius_max_m);
+  scale = 1.0;
+  if (f.particles > 0 && f.method == FillSpec::Method::kRadiusExpansion) {
+    double solid = 0.0;
+    for (double r : radii) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double target = (1.0 - f.porosity) * std::numbers::pi * R * R * f.height_m;
+    scale = std::cbrt(target / solid);
+    for (auto& r : radii) r *= scale;
+  }
+  return radii;
+}
+
+dem::SystemSpec phase_spec(const SiloScenario& s, const std::vector<dem::WallSpec>& walls) {
+  dem::SystemSpec spec;
+  spec.materials = s.system.materials;
+  spec.run = s.system.run;
+  spec.walls = walls;
+  return spec;
+}
+
+std::vector<dem::ParticleSpec> to_particles(const std::vector<PlacedSphere>& spheres,
+                                       const std::string& material, std::int64_t first_id) {
+  std::vector<dem::ParticleSpec> out;
+  out.reserve(spheres.size());
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    dem::ParticleSpec p;
+    p.position = spheres[i].position;
+    p.radius = spheres[i].radius;
+    p.material = material;
+    p.id = first_id + static_cast<std::int64_t>(i);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<PlacedSphere> spheres_of(const dem::Engine& e) {
+  const auto& ps = e.particles();
+  std::vector<PlacedSphere> out(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) out[i] = {ps.position[i], ps.radius[i]};
+  return out;
 }
 
 }  // namespace silosense::scenario

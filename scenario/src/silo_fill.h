@@ -1,11 +1,15 @@
 #pragma once
-// Generation of grains for filling a silo: random sequential addition of non-overlapping spheres
-// in a vertical cylinder (the start of PFC's radius expansion, and each batch of pluviation).
+// Filling a silo: random sequential addition of non-overlapping spheres in a vertical cylinder
+// (the start of PFC's radius expansion, and each batch of pluviation), and the two fill methods
+// (fill_radius_expansion.cpp, fill_pluviation.cpp), each returning the engine holding the bed.
 #include <cstddef>
 #include <vector>
 
 #include "random.h"
+#include "silo_progress.h"
+#include "silosense/dem/engine.h"
 #include "silosense/dem/types.h"
+#include "silosense/scenario/silo_run.h"
 
 namespace silosense::scenario {
 
@@ -29,5 +33,31 @@ std::vector<PlacedSphere> place_random_in_cylinder(double R, double z_min, doubl
                                                    const std::vector<double>& radii,
                                                    const std::vector<PlacedSphere>& existing,
                                                    Rng& rng, int attempts_per_sphere = 200);
+
+// The material called `name`; io::InputError when the scenario does not define it.
+const dem::Material& find_material(const dem::SystemSpec& spec, const std::string& name);
+
+// Final radii uniform in [rmin, rmax]; with a given count, scaled (ratio kept) so that the
+// grains fill the region at the target porosity: PFC's radius expansion sets sizes this way.
+std::vector<double> draw_radii(const FillSpec& f, double R, double& scale, Rng& rng);
+
+// The scenario's materials and run settings with `walls`, and no particles yet.
+dem::SystemSpec phase_spec(const SiloScenario& s, const std::vector<dem::WallSpec>& walls);
+
+// Spheres as particles of `material`, ids from `first_id` on.
+std::vector<dem::ParticleSpec> to_particles(const std::vector<PlacedSphere>& spheres,
+                                            const std::string& material, std::int64_t first_id);
+
+// The engine's grains as spheres, in its store order.
+std::vector<PlacedSphere> spheres_of(const dem::Engine& e);
+
+// Radius expansion (thesis section 5): grains generated small at random, grown in stages with
+// gravity and friction off. Sets summary.radius_scale, particles_generated and fill_time_s.
+dem::Engine fill_radius_expansion(const SiloScenario& s, const std::vector<dem::WallSpec>& walls,
+                                  SiloRunSummary& summary, Rng& rng, Reporter& rep);
+
+// Pluviation: grains rained in batches from a slab at the top of the silo or from a spout.
+dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSpec>& walls,
+                            SiloRunSummary& summary, Rng& rng, Reporter& rep);
 
 }  // namespace silosense::scenario
