@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "silosense/calibrate/calibrator.h"
-#include "silosense/calibrate/silo_evaluator.h"
 #include "command.h"
 #include "run_settings_options.h"
+#include "silosense/calibrate/calibrator.h"
+#include "silosense/calibrate/silo_evaluator.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
 
@@ -28,7 +28,8 @@ struct CalibrateArgs {
   bool quiet = false;
 };
 
-std::string summary_json(const calibrate::CalibrationSpec& spec, const calibrate::CalibrationResult& r) {
+std::string summary_json(const calibrate::CalibrationSpec& spec,
+                         const calibrate::CalibrationResult& r) {
   nlohmann::ordered_json out{{"calibration", spec.path},
                              {"scenario", spec.scenario_path},
                              {"target", calibrate::to_string(spec.target.kind)},
@@ -40,7 +41,8 @@ std::string summary_json(const calibrate::CalibrationSpec& spec, const calibrate
     const auto& b = r.evaluations[static_cast<std::size_t>(r.best)];
     out["best_evaluation"] = b.index;
     nlohmann::ordered_json fitted = nlohmann::ordered_json::object();
-    for (std::size_t k = 0; k < spec.parameters.size(); ++k) fitted[spec.parameters[k].name] = b.parameters[k];
+    for (std::size_t k = 0; k < spec.parameters.size(); ++k)
+      fitted[spec.parameters[k].name] = b.parameters[k];
     out["fitted"] = std::move(fitted);
     out["measured"] = b.measured;
     out["misfit"] = b.misfit;
@@ -51,9 +53,12 @@ std::string summary_json(const calibrate::CalibrationSpec& spec, const calibrate
 
 const char* unit_of(calibrate::Target::Kind k) {
   switch (k) {
-    case calibrate::Target::Kind::kDischargeRate: return "kg/s";
-    case calibrate::Target::Kind::kSurfaceLevels: return "m RMS";
-    case calibrate::Target::Kind::kAngleOfRepose: return "deg";
+    case calibrate::Target::Kind::kDischargeRate:
+      return "kg/s";
+    case calibrate::Target::Kind::kSurfaceLevels:
+      return "m RMS";
+    case calibrate::Target::Kind::kAngleOfRepose:
+      return "deg";
   }
   return "";
 }
@@ -65,9 +70,10 @@ int run_calibrate(const CalibrateArgs& a) {
   std::vector<calibrate::Evaluation> previous;
   if (fs::exists(log)) {
     if (!a.resume)
-      throw io::InputError(fmt::format("{} exists: pass --resume to continue that calibration, or "
-                                       "choose another -o folder",
-                                       log.string()));
+      throw io::InputError(
+          fmt::format("{} exists: pass --resume to continue that calibration, or "
+                      "choose another -o folder",
+                      log.string()));
     previous = calibrate::read_log(log.string(), spec);
   } else if (a.resume && !a.quiet) {
     fmt::print(stderr, "note: --resume: no {} yet; starting a new calibration\n", log.string());
@@ -85,9 +91,11 @@ int run_calibrate(const CalibrateArgs& a) {
     if (a.quiet) return;
     std::string values;
     for (std::size_t k = 0; k < spec.parameters.size(); ++k)
-      values += fmt::format("{}{} = {:.4g}", k ? ", " : "", spec.parameters[k].name, e.parameters[k]);
-    fmt::print(stderr, "[calibrate] {} {:3d}: {} -> measured {:.4g} {}, misfit {:.4g} ({:.1f} s){}\n",
-               how, e.index, values, e.measured, unit, e.misfit, e.wall_time_s,
+      values +=
+          fmt::format("{}{} = {:.4g}", k ? ", " : "", spec.parameters[k].name, e.parameters[k]);
+    fmt::print(stderr,
+               "[calibrate] {} {:3d}: {} -> measured {:.4g} {}, misfit {:.4g} ({:.1f} s){}\n", how,
+               e.index, values, e.measured, unit, e.misfit, e.wall_time_s,
                e.status == "ok" ? "" : " " + e.status);
     std::fflush(stderr);
   };
@@ -116,10 +124,11 @@ int run_calibrate(const CalibrateArgs& a) {
   std::string fitted;
   for (std::size_t k = 0; k < spec.parameters.size(); ++k)
     fitted += fmt::format("{}{} = {:.4g}", k ? ", " : "", spec.parameters[k].name, b.parameters[k]);
-  fmt::print("calibrated {} by {} ({}; {} evaluations, {} replayed from the log): {}; measured "
-             "{:.4g} {}, misfit {:.4g} (evaluation {})\n",
-             calibrate::to_string(spec.target.kind), spec.algorithm, result.termination,
-             result.evaluations.size(), result.replayed, fitted, b.measured, unit, b.misfit, b.index);
+  fmt::print(
+      "calibrated {} by {} ({}; {} evaluations, {} replayed from the log): {}; measured "
+      "{:.4g} {}, misfit {:.4g} (evaluation {})\n",
+      calibrate::to_string(spec.target.kind), spec.algorithm, result.termination,
+      result.evaluations.size(), result.replayed, fitted, b.measured, unit, b.misfit, b.index);
   fmt::print("-> {}, {}\n", log.string(), (dir / "calibration.json").string());
   return kExitOk;
 }

@@ -11,8 +11,8 @@
 #include <fstream>
 
 #include "command.h"
-#include "run_settings_options.h"
 #include "embedded_scenarios.h"
+#include "run_settings_options.h"
 #include "silosense/io/errors.h"
 
 namespace silosense::app {
@@ -48,9 +48,10 @@ void stage(const std::string& title, const std::vector<std::string>& args, int& 
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (status != 0) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
-    throw io::RuntimeFailure(fmt::format("demo step {} ({}) failed with exit code {}; its "
-                                         "messages are above",
-                                         step, title, code));
+    throw io::RuntimeFailure(
+        fmt::format("demo step {} ({}) failed with exit code {}; its "
+                    "messages are above",
+                    step, title, code));
   }
   fmt::print("   ({:.1f} s)\n", s);
 }
@@ -88,18 +89,20 @@ int run_demo(const DemoArgs& a) {
   stage("the rules of thumb on every discharge", evaluate, step);
   std::vector<std::string> optimize = {"optimize"};
   optimize.insert(optimize.end(), train.begin(), train.end());
-  for (const auto& x : std::vector<std::string>{"--test", holdout, "--sensors",
-                                                fmt::format("1-{}", a.max_sensors),
-                                                "--gate-angle-count", "4", "-o", layouts})
+  for (const auto& x :
+       std::vector<std::string>{"--test", holdout, "--sensors", fmt::format("1-{}", a.max_sensors),
+                                "--gate-angle-count", "4", "-o", layouts})
     optimize.push_back(x);
   stage(fmt::format("optimal layouts for 1 to {} sensors", a.max_sensors), optimize, step);
   std::vector<std::string> report = {"report"};
   report.insert(report.end(), runs.begin(), runs.end());
-  for (const auto& x : std::vector<std::string>{"--layouts", layouts, "-o", (out / "report").string()})
+  for (const auto& x :
+       std::vector<std::string>{"--layouts", layouts, "-o", (out / "report").string()})
     report.push_back(x);
   stage("the error report", report, step);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fmt::print("\ndemo finished in {:.0f} s. Report: {}\n", s, (out / "report" / "index.html").string());
+  fmt::print("\ndemo finished in {:.0f} s. Report: {}\n", s,
+             (out / "report" / "index.html").string());
   return kExitOk;
 }
 }  // namespace

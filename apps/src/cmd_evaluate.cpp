@@ -53,8 +53,9 @@ int run_evaluate(EvaluateArgs& a) {
   auto judge = [&](const optimize::Layout& l) {
     l.check(l.name).throw_if_any();
     if (std::abs(l.silo_radius_m - radius) > 1e-9 * radius) {
-      throw io::InputError(fmt::format("layout '{}' is for a silo of radius {} m, the runs have {} m",
-                                       l.name, l.silo_radius_m, radius));
+      throw io::InputError(
+          fmt::format("layout '{}' is for a silo of radius {} m, the runs have {} m", l.name,
+                      l.silo_radius_m, radius));
     }
     optimize::LayoutReport r;
     r.layout = l;
@@ -70,11 +71,12 @@ int run_evaluate(EvaluateArgs& a) {
       const int draws = static_cast<int>(optimize::heuristic_layouts(name, radius, 1, 1).size());
       for (int k = k_lo; k <= k_hi; ++k) {
         groups.push_back({fmt::format("{} (k={})", name, k),
-                          optimize::random_layout_study(objective, k, draws, a.run.seed, constraints,
-                                                        prepared.test.fields)});
+                          optimize::random_layout_study(objective, k, draws, a.run.seed,
+                                                        constraints, prepared.test.fields)});
       }
     } else if (optimize::is_heuristic_name(name)) {
-      for (const auto& l : optimize::heuristic_layouts(name, radius, 1, a.run.seed, constraints)) reports.push_back(judge(l));
+      for (const auto& l : optimize::heuristic_layouts(name, radius, 1, a.run.seed, constraints))
+        reports.push_back(judge(l));
     } else if (std::filesystem::exists(name)) {
       for (const auto& l : optimize::read_layout_file(name)) reports.push_back(judge(l));
     } else {
@@ -85,8 +87,14 @@ int run_evaluate(EvaluateArgs& a) {
 
   const char* judged = held_out ? "held-out runs" : "the fitting runs (in-sample)";
   if (a.json) {
-    optimize::LayoutFileHeader h{io::version_string(), a.run.estimator, a.run.objective, a.run.scale,
-                                 objective.size(), prepared.test.fields.size(), "", ""};
+    optimize::LayoutFileHeader h{io::version_string(),
+                                 a.run.estimator,
+                                 a.run.objective,
+                                 a.run.scale,
+                                 objective.size(),
+                                 prepared.test.fields.size(),
+                                 "",
+                                 ""};
     // Same document as layouts.json, with the random distributions appended.
     nlohmann::ordered_json doc = optimize::layouts_json(h, reports, a.per_snapshot);
     nlohmann::ordered_json random = nlohmann::ordered_json::array();
@@ -115,13 +123,16 @@ int run_evaluate(EvaluateArgs& a) {
     fmt::print("{:<16} {:>3} {:9.3f} {:9.3f} {:9.3f} {:9.3f} {:+9.3f} {:9.3f} {:11.3f}{}\n",
                r.layout.name, r.layout.size(), 100 * ev.current.mean_abs, 100 * ev.current.rms,
                100 * ev.current.max_abs, 100 * ev.current.p95, 100 * ev.current.bias,
-               100 * ev.current.scatter, 100 * ev.capacity.max_abs, r.feasible ? "" : "  (infeasible)");
+               100 * ev.current.scatter, 100 * ev.capacity.max_abs,
+               r.feasible ? "" : "  (infeasible)");
   }
   for (const auto& g : groups) {
     const auto& st = g.study;
-    fmt::print("{}: {} draws, {} |e| P5 {:.3f} %, median {:.3f} %, P95 {:.3f} % (best {:.3f} %, worst {:.3f} %)\n",
-               g.name, st.values.size(), a.run.objective, 100 * st.p5, 100 * st.median, 100 * st.p95,
-               100 * st.values.front(), 100 * st.values.back());
+    fmt::print(
+        "{}: {} draws, {} |e| P5 {:.3f} %, median {:.3f} %, P95 {:.3f} % (best {:.3f} %, worst "
+        "{:.3f} %)\n",
+        g.name, st.values.size(), a.run.objective, 100 * st.p5, 100 * st.median, 100 * st.p95,
+        100 * st.values.front(), 100 * st.values.back());
   }
   return kExitOk;
 }
@@ -131,11 +142,16 @@ int run_evaluate(EvaluateArgs& a) {
 void add_evaluate_command(CLI::App& app, CommandAction& action) {
   auto* cmd = app.add_subcommand("evaluate", "Volume error of given layouts and heuristics");
   auto args = std::make_shared<EvaluateArgs>();
-  cmd->add_option("surfaces", args->surfaces, "Surface or snapshot files (.h5) of the runs to judge on")->required();
-  cmd->add_option("--train", args->train, "Fit learned estimators on these runs (the others are held out)");
-  cmd->add_option("--layout", args->layouts,
-                  "layouts.json, 1/6D, 1/6D-pair, center, thesis-3, thesis-18 or random:N (repeatable)");
-  cmd->add_option("--sensors", args->sensors, "Sensor count (or range) of random:N layouts")->capture_default_str();
+  cmd->add_option("surfaces", args->surfaces,
+                  "Surface or snapshot files (.h5) of the runs to judge on")
+      ->required();
+  cmd->add_option("--train", args->train,
+                  "Fit learned estimators on these runs (the others are held out)");
+  cmd->add_option(
+      "--layout", args->layouts,
+      "layouts.json, 1/6D, 1/6D-pair, center, thesis-3, thesis-18 or random:N (repeatable)");
+  cmd->add_option("--sensors", args->sensors, "Sensor count (or range) of random:N layouts")
+      ->capture_default_str();
   add_run_settings_options(*cmd, args->run, {.seed_help = "Seed of noise and random layouts"});
   add_mount_constraint_options(*cmd, args->constraints);
   cmd->add_flag("--json", args->json, "Machine-readable output");

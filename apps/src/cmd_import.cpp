@@ -67,9 +67,10 @@ std::string provenance(const ImportArgs& a, const io::Vec3& shift) {
               ? fmt::format("# time = timestep x {:g} s\n", a.timestep_s)
               : "# time = the dump's ITEM: TIME where present, else timestep x 1 s\n";
   if (shift != io::Vec3{0.0, 0.0, 0.0})
-    text += fmt::format("# positions shifted by ({:g}, {:g}, {:g}) m: silo axis at x = y = 0, "
-                        "floor at z = 0\n",
-                        shift[0], shift[1], shift[2]);
+    text += fmt::format(
+        "# positions shifted by ({:g}, {:g}, {:g}) m: silo axis at x = y = 0, "
+        "floor at z = 0\n",
+        shift[0], shift[1], shift[2]);
   return text;
 }
 
@@ -79,11 +80,11 @@ int run_import(const ImportArgs& a) {
   if (has_diameter != has_height)
     problems.add("--silo-diameter and --silo-height go together: give both (metres) or neither");
   if (has_diameter && !(a.silo_diameter_m > 0.0 && std::isfinite(a.silo_diameter_m)))
-    problems.add(fmt::format("--silo-diameter {} must be a positive length in metres",
-                             a.silo_diameter_m));
+    problems.add(
+        fmt::format("--silo-diameter {} must be a positive length in metres", a.silo_diameter_m));
   if (has_height && !(a.silo_height_m > 0.0 && std::isfinite(a.silo_height_m)))
-    problems.add(fmt::format("--silo-height {} must be a positive length in metres",
-                             a.silo_height_m));
+    problems.add(
+        fmt::format("--silo-height {} must be a positive length in metres", a.silo_height_m));
   io::Vec3 shift{0.0, 0.0, 0.0};
   if (given(a.axis_opt)) {
     const auto comma = a.silo_axis.find(',');
@@ -91,15 +92,15 @@ int run_import(const ImportArgs& a) {
     if (comma == std::string::npos ||
         !parse_number(std::string_view(a.silo_axis).substr(0, comma), x) ||
         !parse_number(std::string_view(a.silo_axis).substr(comma + 1), y))
-      problems.add(fmt::format("--silo-axis '{}' should be two numbers X,Y: where the silo axis "
-                               "is in the dump's frame, in metres (e.g. --silo-axis 0.5,0.5)",
-                               a.silo_axis));
+      problems.add(
+          fmt::format("--silo-axis '{}' should be two numbers X,Y: where the silo axis "
+                      "is in the dump's frame, in metres (e.g. --silo-axis 0.5,0.5)",
+                      a.silo_axis));
     shift[0] = -x;
     shift[1] = -y;
   }
   if (given(a.floor_opt)) {
-    if (!std::isfinite(a.floor_z_m))
-      problems.add("--floor-z must be a finite height in metres");
+    if (!std::isfinite(a.floor_z_m)) problems.add("--floor-z must be a finite height in metres");
     shift[2] = -a.floor_z_m;
   }
   if (given(a.timestep_opt) && !(a.timestep_s > 0.0 && std::isfinite(a.timestep_s)))
@@ -111,13 +112,12 @@ int run_import(const ImportArgs& a) {
                              out_dir.string()));
   for (const auto& d : a.dumps)
     if (same_file(d, a.output))
-      problems.add(fmt::format("-o {} is one of the input dumps; choose another output name",
-                               a.output));
+      problems.add(
+          fmt::format("-o {} is one of the input dumps; choose another output name", a.output));
   problems.throw_if_any();
 
   io::RunInfo info;
-  info.scenario_name =
-      a.name.empty() ? std::filesystem::path(a.output).stem().string() : a.name;
+  info.scenario_name = a.name.empty() ? std::filesystem::path(a.output).stem().string() : a.name;
   info.scenario_text = provenance(a, shift);
   info.tool_version = io::version_string();
   if (has_diameter) {
@@ -142,8 +142,8 @@ int run_import(const ImportArgs& a) {
       last_report = now;
       const double elapsed = std::chrono::duration<double>(now - start).count();
       const double rate = static_cast<double>(done) / elapsed;
-      fmt::print(stderr, "import: {}/{} frames, {:.1f} frames/s, ETA {:.0f} s\n", done, total,
-                 rate, static_cast<double>(total - done) / rate);
+      fmt::print(stderr, "import: {}/{} frames, {:.1f} frames/s, ETA {:.0f} s\n", done, total, rate,
+                 static_cast<double>(total - done) / rate);
     };
 
   const auto s = io::import_lammps_dumps(a.dumps, a.output, info, options);
@@ -172,7 +172,8 @@ void add_import_command(CLI::App& app, CommandAction& action) {
       "come in any order and need id, x y z (or xu yu zu, xs ys zs) and radius (or diameter); vx "
       "vy vz and omegax omegay omegaz are optional (zero when absent); mass or density give "
       "masses, and then discharged mass = the drop of the total mass below its peak (LIGGGHTS "
-      "deletes discharged grains; 0 without masses). Frames of all files are sorted by timestep; a repeated timestep keeps its first "
+      "deletes discharged grains; 0 without masses). Frames of all files are sorted by timestep; a "
+      "repeated timestep keeps its first "
       "occurrence. Units are taken as SI (LIGGGHTS 'units si').");
   auto args = std::make_shared<ImportArgs>();
   cmd->add_option("dumps", args->dumps, "Dump files (text or gzip), in any order")->required();
@@ -181,8 +182,7 @@ void add_import_command(CLI::App& app, CommandAction& action) {
   args->diameter_opt = cmd->add_option("--silo-diameter", args->silo_diameter_m,
                                        "Silo inner diameter in m (with --silo-height: writes "
                                        "/silo)");
-  args->height_opt =
-      cmd->add_option("--silo-height", args->silo_height_m, "Silo wall height in m");
+  args->height_opt = cmd->add_option("--silo-height", args->silo_height_m, "Silo wall height in m");
   args->axis_opt = cmd->add_option("--silo-axis", args->silo_axis,
                                    "X,Y of the silo axis in the dump's frame (m); positions are "
                                    "shifted so that the axis is at x = y = 0");

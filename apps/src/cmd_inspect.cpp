@@ -136,16 +136,17 @@ void write_text(const FileSummary& s) {
   fmt::print("tool version  {}\n", info.tool_version.empty() ? "(unknown)" : info.tool_version);
   if (info.silo) {
     const auto& silo = *info.silo;
-    fmt::print("silo          radius {:g} m (diameter {:g} m), height {:g} m, floor at z = {:g} "
-               "m, {} gate{}\n",
-               silo.radius_m, 2 * silo.radius_m, silo.height_m, silo.floor_z_m,
-               silo.gates.size(), silo.gates.size() == 1 ? "" : "s");
+    fmt::print(
+        "silo          radius {:g} m (diameter {:g} m), height {:g} m, floor at z = {:g} "
+        "m, {} gate{}\n",
+        silo.radius_m, 2 * silo.radius_m, silo.height_m, silo.floor_z_m, silo.gates.size(),
+        silo.gates.size() == 1 ? "" : "s");
     for (const auto& g : silo.gates) {
       const std::string size = g.shape == "circle"
                                    ? fmt::format("circle r = {:g} m", g.radius_m)
                                    : fmt::format("{:g} x {:g} m", g.size_x_m, g.size_y_m);
-      fmt::print("  gate        {}: {} at ({:g}, {:g}) m, {:.4g} m2, opens at t = {:g} s\n",
-                 g.name, size, g.center_x_m, g.center_y_m, g.area_m2(), g.open_time_s);
+      fmt::print("  gate        {}: {} at ({:g}, {:g}) m, {:.4g} m2, opens at t = {:g} s\n", g.name,
+                 size, g.center_x_m, g.center_y_m, g.area_m2(), g.open_time_s);
     }
   } else {
     fmt::print("silo          none (no /silo group)\n");
@@ -161,14 +162,14 @@ void write_text(const FileSummary& s) {
              s.history_error.empty() ? "" : " (unreadable: " + s.history_error + ")");
   fmt::print("frames        {}\n", s.frames.size());
   if (s.frames.empty()) return;
-  fmt::print("  {:<8} {:>12} {:>10} {:>10} {:>14}  {}\n", "frame", "time_s", "step",
-             "particles", "discharged_kg", "bounding box of the spheres [m]");
+  fmt::print("  {:<8} {:>12} {:>10} {:>10} {:>14}  {}\n", "frame", "time_s", "step", "particles",
+             "discharged_kg", "bounding box of the spheres [m]");
   for (const auto& f : s.frames) {
     std::string box = "(empty)";
     if (f.bounds) {
       const auto& [lo, hi] = *f.bounds;
-      box = fmt::format("x {:.4g}..{:.4g}  y {:.4g}..{:.4g}  z {:.4g}..{:.4g}", lo[0], hi[0],
-                        lo[1], hi[1], lo[2], hi[2]);
+      box = fmt::format("x {:.4g}..{:.4g}  y {:.4g}..{:.4g}  z {:.4g}..{:.4g}", lo[0], hi[0], lo[1],
+                        hi[1], lo[2], hi[2]);
     }
     if (!f.error.empty()) box = "DAMAGED: " + f.error;
     fmt::print("  {:<8} {:>12.6g} {:>10} {:>10} {:>14.6g}  {}\n", f.meta.name, f.meta.time_s,
@@ -199,11 +200,11 @@ void add_inspect_command(CLI::App& app, CommandAction& action) {
   auto json = std::make_shared<bool>(false);
   cmd->add_option("file", *path, "Snapshot file (RUN.h5)")->required();
   cmd->add_flag("--json", *json, "One JSON object on stdout instead of the table");
-  cmd->footer("Exit code 2 when the file or one of its frames is damaged (each is named on "
-              "stderr; the frame is still listed).");
-  cmd->callback([&action, path, json] {
-    action = [path, json] { return run_inspect(*path, *json); };
-  });
+  cmd->footer(
+      "Exit code 2 when the file or one of its frames is damaged (each is named on "
+      "stderr; the frame is still listed).");
+  cmd->callback(
+      [&action, path, json] { action = [path, json] { return run_inspect(*path, *json); }; });
 }
 
 }  // namespace silosense::app

@@ -27,10 +27,11 @@ struct OptimizeArgs {
 };
 
 void print_row(const std::string& label, const optimize::Evaluation& ev) {
-  fmt::print("  {:<10} mean {:7.3f} %  rms {:7.3f} %  max {:7.3f} %  p95 {:7.3f} %  bias {:+7.3f} %  "
-             "(of capacity: max {:6.3f} %)\n",
-             label, 100 * ev.current.mean_abs, 100 * ev.current.rms, 100 * ev.current.max_abs,
-             100 * ev.current.p95, 100 * ev.current.bias, 100 * ev.capacity.max_abs);
+  fmt::print(
+      "  {:<10} mean {:7.3f} %  rms {:7.3f} %  max {:7.3f} %  p95 {:7.3f} %  bias {:+7.3f} %  "
+      "(of capacity: max {:6.3f} %)\n",
+      label, 100 * ev.current.mean_abs, 100 * ev.current.rms, 100 * ev.current.max_abs,
+      100 * ev.current.p95, 100 * ev.current.bias, 100 * ev.capacity.max_abs);
 }
 
 int run_optimize(OptimizeArgs& a) {
@@ -52,9 +53,11 @@ int run_optimize(OptimizeArgs& a) {
   const optimize::Objective& objective = *prepared.objective;
   search.check(objective.silo_radius_m(), "optimize").throw_if_any();
   if (!a.quiet) {
-    fmt::print(stderr, "[optimize] {} training snapshots from {} file(s), {} held out; estimator {}, "
-               "objective {} |e| relative to {}\n", objective.size(), prepared.train.sources.size(),
-               prepared.test.fields.size(), a.run.estimator, a.run.objective, a.run.scale);
+    fmt::print(stderr,
+               "[optimize] {} training snapshots from {} file(s), {} held out; estimator {}, "
+               "objective {} |e| relative to {}\n",
+               objective.size(), prepared.train.sources.size(), prepared.test.fields.size(),
+               a.run.estimator, a.run.objective, a.run.scale);
   }
   const std::vector<optimize::SearchSummary> front = optimize::search_pareto(objective, search);
 
@@ -80,14 +83,19 @@ int run_optimize(OptimizeArgs& a) {
     reports.push_back(report_of(l));
   }
 
-  optimize::LayoutFileHeader header{io::version_string(), a.run.estimator, a.run.objective,
-                                    a.run.scale, objective.size(), prepared.test.fields.size(),
+  optimize::LayoutFileHeader header{io::version_string(),
+                                    a.run.estimator,
+                                    a.run.objective,
+                                    a.run.scale,
+                                    objective.size(),
+                                    prepared.test.fields.size(),
                                     optimize::algorithm_name(search.global),
                                     optimize::algorithm_name(search.local)};
   const std::string json = optimize::layouts_to_json(header, reports, a.per_snapshot);
   if (!a.output.empty()) {
     std::ofstream out(a.output);
-    if (!(out << json)) throw io::RuntimeFailure(fmt::format("{}: cannot write the layout file", a.output));
+    if (!(out << json))
+      throw io::RuntimeFailure(fmt::format("{}: cannot write the layout file", a.output));
   }
   if (a.json) {
     fmt::print("{}", json);
@@ -96,11 +104,12 @@ int run_optimize(OptimizeArgs& a) {
   fmt::print("Pareto front: {} |e| relative to {} volume, estimator {}\n", a.run.objective,
              a.run.scale, a.run.estimator);
   for (const auto& r : reports) {
-    fmt::print("{} ({} sensor{}{})\n", r.layout.name, r.layout.size(), r.layout.size() == 1 ? "" : "s",
-               r.feasible ? "" : ", INFEASIBLE");
+    fmt::print("{} ({} sensor{}{})\n", r.layout.name, r.layout.size(),
+               r.layout.size() == 1 ? "" : "s", r.feasible ? "" : ", INFEASIBLE");
     for (const auto& s : r.layout.sensors) {
       fmt::print("    r/R {:.3f}  theta {:6.1f} deg  (x {:+.3f} m, y {:+.3f} m)\n",
-                 s.r_over_radius(radius), s.theta_rad * 180.0 / 3.141592653589793, s.x_m(), s.y_m());
+                 s.r_over_radius(radius), s.theta_rad * 180.0 / 3.141592653589793, s.x_m(),
+                 s.y_m());
     }
     print_row("train", *r.train);
     if (r.test) print_row("test", *r.test);
@@ -112,12 +121,15 @@ int run_optimize(OptimizeArgs& a) {
 }  // namespace
 
 void add_optimize_command(CLI::App& app, CommandAction& action) {
-  auto* cmd = app.add_subcommand("optimize", "Search sensor count and positions for the least volume error");
+  auto* cmd = app.add_subcommand("optimize",
+                                 "Search sensor count and positions for the least volume error");
   auto args = std::make_shared<OptimizeArgs>();
-  cmd->add_option("surfaces", args->run.train_files, "Surface or snapshot files (.h5) of the training runs");
+  cmd->add_option("surfaces", args->run.train_files,
+                  "Surface or snapshot files (.h5) of the training runs");
   cmd->add_option("--train", args->extra_train, "More training runs");
   cmd->add_option("--test", args->run.test_files, "Held-out runs the layouts are judged on");
-  add_run_settings_options(*cmd, args->run, {.seed_help = "Seed of noise, random starts and stochastic searches"});
+  add_run_settings_options(*cmd, args->run,
+                           {.seed_help = "Seed of noise, random starts and stochastic searches"});
   add_search_options(*cmd, args->search);
   cmd->add_option("-o,--output", args->output, "Write the layouts (JSON) here");
   cmd->add_flag("--json", args->json, "Print the JSON document instead of the table");

@@ -28,8 +28,9 @@ int run_report(ReportArgs& a) {
     };
   }
   const report::ReportSummary s = report::write_report(a.options);
-  fmt::print("{}\n\nreport: {} ({} scenarios, {} snapshots, {} figures, {} tables, {:.1f} s)\n", s.headline,
-             s.index_html, s.scenarios, s.snapshots, s.figures.size(), s.tables.size(), s.wall_time_s);
+  fmt::print("{}\n\nreport: {} ({} scenarios, {} snapshots, {} figures, {} tables, {:.1f} s)\n",
+             s.headline, s.index_html, s.scenarios, s.snapshots, s.figures.size(), s.tables.size(),
+             s.wall_time_s);
   return kExitOk;
 }
 
@@ -39,17 +40,25 @@ void add_report_command(CLI::App& app, CommandAction& action) {
   auto* cmd = app.add_subcommand("report", "Error report (HTML, Markdown, CSV/JSON)");
   auto args = std::make_shared<ReportArgs>();
   auto& o = args->options;
-  cmd->add_option("inputs", o.inputs, "Run files (RUN.h5) or surface files (SURFACES.h5), one scenario each")->required();
+  cmd->add_option("inputs", o.inputs,
+                  "Run files (RUN.h5) or surface files (SURFACES.h5), one scenario each")
+      ->required();
   cmd->add_option("--layouts", args->layouts, "layouts.json written by `silosense optimize`");
-  cmd->add_option("-o,--out", o.out_dir, "Output folder (index.html, report.md, tables/, plots/)")->required();
+  cmd->add_option("-o,--out", o.out_dir, "Output folder (index.html, report.md, tables/, plots/)")
+      ->required();
   cmd->add_option("--title", o.title, "Page title")->capture_default_str();
-  add_run_settings_options(*cmd, o.settings,
-                           {.scale = false, .gate_angles = false, .seed_help = "Seed of noise and random layouts"});
-  cmd->add_option("--random-draws", o.random_draws, "Random layouts per sensor count")->capture_default_str();
+  add_run_settings_options(
+      *cmd, o.settings,
+      {.scale = false, .gate_angles = false, .seed_help = "Seed of noise and random layouts"});
+  cmd->add_option("--random-draws", o.random_draws, "Random layouts per sensor count")
+      ->capture_default_str();
   cmd->add_option("--maps", o.max_map_snapshots, "Height maps per scenario")->capture_default_str();
-  cmd->add_option("--sections", o.max_section_snapshots, "Cross-section curves per scenario")->capture_default_str();
-  cmd->add_option("--beverloo-c", o.beverloo.c, "Beverloo discharge coefficient C")->capture_default_str();
-  cmd->add_option("--beverloo-k", o.beverloo.k, "Beverloo empty-annulus coefficient k")->capture_default_str();
+  cmd->add_option("--sections", o.max_section_snapshots, "Cross-section curves per scenario")
+      ->capture_default_str();
+  cmd->add_option("--beverloo-c", o.beverloo.c, "Beverloo discharge coefficient C")
+      ->capture_default_str();
+  cmd->add_option("--beverloo-k", o.beverloo.k, "Beverloo empty-annulus coefficient k")
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
   cmd->callback([&action, args] { action = [args] { return run_report(*args); }; });
 }

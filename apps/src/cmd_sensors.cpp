@@ -52,8 +52,10 @@ std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double defaul
       theta = std::stod(text.substr(comma + 1), &used);
       if (comma + 1 + used != text.size()) throw std::invalid_argument("trailing text");
     } catch (const std::exception&) {
-      problems.add(fmt::format("--at '{}': expected r,theta in metres and degrees, e.g. "
-                               "--at 0.5,30", text));
+      problems.add(
+          fmt::format("--at '{}': expected r,theta in metres and degrees, e.g. "
+                      "--at 0.5,30",
+                      text));
       continue;
     }
     surface::SensorSpec s = surface::SensorSpec::at_polar(type, r, theta * kDegree);
@@ -122,9 +124,12 @@ int run_sensors(const SensorsArgs& a) {
   std::vector<FrameReadings> frames;
   if (surface::is_surface_file(a.input)) {
     const std::vector<io::HeightField> fields = surface::read_surface_file(a.input);
-    if (surface::parse_sensor_type(a.type) == surface::SensorType::kRadar && !(a.mount_height_m > 0.0))
-      throw io::InputError(fmt::format("{} is a surface file, which does not know the silo "
-                                       "height: give the radar's --mount-height", a.input));
+    if (surface::parse_sensor_type(a.type) == surface::SensorType::kRadar &&
+        !(a.mount_height_m > 0.0))
+      throw io::InputError(
+          fmt::format("{} is a surface file, which does not know the silo "
+                      "height: give the radar's --mount-height",
+                      a.input));
     const auto specs = parse_specs(a, a.mount_height_m);
     for (std::size_t i = 0; i < fields.size(); ++i) {
       frames.push_back({fields[i].frame_name, fields[i].time_s, fields[i].reference_volume_m3,
@@ -135,12 +140,14 @@ int run_sensors(const SensorsArgs& a) {
   }
   const io::SnapshotReader reader(a.input);
   if (!reader.info().silo)
-    throw io::InputError(fmt::format("{}: no silo geometry (/silo); sensors need the wall", a.input));
+    throw io::InputError(
+        fmt::format("{}: no silo geometry (/silo); sensors need the wall", a.input));
   const io::SiloGeometry& silo = *reader.info().silo;
   const auto specs = parse_specs(a, silo.height_m);
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const surface::ParticleBed bed(reader.frame(i), silo);
-    frames.push_back({reader.frames()[i].name, bed.time_s(), NAN, surface::read_sensors(specs, bed, i)});
+    frames.push_back(
+        {reader.frames()[i].name, bed.time_s(), NAN, surface::read_sensors(specs, bed, i)});
   }
   print(a, specs, frames, "run file: exact rays on the spheres");
   return kExitOk;
@@ -152,20 +159,24 @@ void add_sensors_command(CLI::App& app, CommandAction& action) {
   auto* cmd = app.add_subcommand("sensors", "Simulated sensor readings over the frames of a run");
   auto args = std::make_shared<SensorsArgs>();
   cmd->add_option("input", args->input, "Run file (RUN.h5) or surface file (SURFACES.h5)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--at", args->at, "Sensor position r,theta (metres, degrees); repeat for more")
       ->required();
   cmd->add_option("--type", args->type, "laser, plumb-bob or radar (alias ultrasonic)")
       ->capture_default_str();
   cmd->add_option("--footprint", args->footprint_m, "Plumb-bob disc radius [m]")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--mount-height", args->mount_height_m,
                   "Radar antenna height above the floor [m] (default: the silo height)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--half-angle", args->half_angle_deg, "Radar beam half-angle [degrees]")
-      ->capture_default_str()->check(CLI::Range(0.0, 89.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 89.0));
   cmd->add_option("--sigma", args->sigma_m, "Gaussian noise standard deviation [m]")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--bias", args->bias_m, "Constant bias added to every reading [m]")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Noise seed (sensor k uses seed + k, frame i draw i)")

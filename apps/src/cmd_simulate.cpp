@@ -7,12 +7,12 @@
 #include <optional>
 
 #include "command.h"
-#include "run_settings_options.h"
 #include "progress.h"
-#include "silosense/scenario/silo_run.h"
+#include "run_settings_options.h"
 #include "silosense/io/checkpoint_file.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/io/toml_reader.h"
+#include "silosense/scenario/silo_run.h"
 #include "simulate_generic.h"
 #include "simulate_triaxial.h"
 
@@ -33,8 +33,9 @@ struct SimulateArgs {
 void check_args(SimulateArgs& a) {
   if (!a.resume.empty()) {
     if (!a.scenario.empty())
-      throw io::InputError("simulate --resume takes the scenario from the checkpoint; drop the "
-                           "scenario file argument");
+      throw io::InputError(
+          "simulate --resume takes the scenario from the checkpoint; drop the "
+          "scenario file argument");
     return;
   }
   if (a.scenario.empty() || a.output.empty())
@@ -72,9 +73,10 @@ int run_simulate(SimulateArgs a) {
       const std::string& every = resume->text("cli.checkpoint_every_s");
       a.checkpoint_every_s = std::strtod(every.c_str(), nullptr);
       if (!(a.checkpoint_every_s > 0.0))
-        throw io::InputError(fmt::format("{}: checkpoint period \"{}\" is not a positive number; "
-                                         "give --checkpoint-every SECONDS",
-                                         a.resume, every));
+        throw io::InputError(
+            fmt::format("{}: checkpoint period \"{}\" is not a positive number; "
+                        "give --checkpoint-every SECONDS",
+                        a.resume, every));
     }
     a.checkpoint = a.resume;
     check_run_file(*resume, a.output);
@@ -83,9 +85,10 @@ int run_simulate(SimulateArgs a) {
     if (doc.root.contains("triaxial")) return simulate_triaxial(doc, a.output, a.threads, a.quiet);
     if (!doc.root.contains("silo")) {
       if (a.checkpoint_every_s > 0.0)
-        throw io::InputError(fmt::format("{}: --checkpoint-every applies to silo scenarios (a "
-                                         "[silo] table); generic scenarios run in one go",
-                                         a.scenario));
+        throw io::InputError(
+            fmt::format("{}: --checkpoint-every applies to silo scenarios (a "
+                        "[silo] table); generic scenarios run in one go",
+                        a.scenario));
       return simulate_generic(doc, a.output, a.threads, a.quiet);
     }
     text = doc.text;
@@ -95,35 +98,39 @@ int run_simulate(SimulateArgs a) {
 
   const auto scenario = scenario::parse_silo_scenario(text, path);
   for (const auto& w : scenario.silo.warnings) fmt::print(stderr, "warning: {}: {}\n", path, w);
-  io::SnapshotWriter writer(a.output, scenario::silo_run_info(scenario),
-                            resume ? io::SnapshotWriter::Mode::kAppend
-                                   : io::SnapshotWriter::Mode::kCreate);
+  io::SnapshotWriter writer(
+      a.output, scenario::silo_run_info(scenario),
+      resume ? io::SnapshotWriter::Mode::kAppend : io::SnapshotWriter::Mode::kCreate);
   scenario::SiloRunOptions options;
   options.threads = a.threads;
   if (!a.quiet)
-    options.progress = [&](const scenario::SiloProgress& p) { print_silo_progress(scenario.name, p); };
+    options.progress = [&](const scenario::SiloProgress& p) {
+      print_silo_progress(scenario.name, p);
+    };
   options.progress_every_s = progress_period_s();
   if (a.checkpoint_every_s > 0.0) {
     options.checkpoint_path = a.checkpoint;
     options.checkpoint_every_s = a.checkpoint_every_s;
-    options.checkpoint_texts = {{"cli.scenario_path", path},
-                                {"cli.output", a.output},
-                                {"cli.checkpoint_every_s", fmt::format("{}", a.checkpoint_every_s)}};
+    options.checkpoint_texts = {
+        {"cli.scenario_path", path},
+        {"cli.output", a.output},
+        {"cli.checkpoint_every_s", fmt::format("{}", a.checkpoint_every_s)}};
   }
   if (resume) options.resume = &*resume;
   const auto summary = scenario::run_silo(scenario, writer, options);
   // The run is complete: its checkpoint would only resume a finished run.
   if (!options.checkpoint_path.empty()) std::filesystem::remove(options.checkpoint_path);
   fmt::print("{}\n", summary.message);
-  fmt::print("fill: {} grains (radius scale {:.3f}), settled {} after {:.3g} s ({} steps, "
-             "mechanical ratio {:.2e}); bed height {:.3f} m, porosity {:.3f}\n",
-             summary.particles_generated, summary.radius_scale,
-             summary.settled ? "yes" : "NO (settle.max_time_s reached)", summary.settle_time_s,
-             summary.settle_steps, summary.settled_mechanical_ratio, summary.bed_height_m,
-             summary.bed_porosity);
+  fmt::print(
+      "fill: {} grains (radius scale {:.3f}), settled {} after {:.3g} s ({} steps, "
+      "mechanical ratio {:.2e}); bed height {:.3f} m, porosity {:.3f}\n",
+      summary.particles_generated, summary.radius_scale,
+      summary.settled ? "yes" : "NO (settle.max_time_s reached)", summary.settle_time_s,
+      summary.settle_steps, summary.settled_mechanical_ratio, summary.bed_height_m,
+      summary.bed_porosity);
   fmt::print("discharge: {:.3g} kg/s mean flow, {} frames, {} steps in {:.1f} s wall time -> {}\n",
-             summary.mean_flow_rate_kg_s, summary.frames, summary.total_steps,
-             summary.wall_time_s, a.output);
+             summary.mean_flow_rate_kg_s, summary.frames, summary.total_steps, summary.wall_time_s,
+             a.output);
   return kExitOk;
 }
 }  // namespace

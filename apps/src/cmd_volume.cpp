@@ -54,8 +54,10 @@ int run_volume(const VolumeArgs& a) {
   const io::SnapshotReader reader(a.run);
   const io::RunInfo& info = reader.info();
   if (!info.silo) {
-    throw io::InputError(fmt::format("{}: no silo geometry (/silo); the volume inside the wall "
-                                     "needs the silo radius and floor height", a.run));
+    throw io::InputError(
+        fmt::format("{}: no silo geometry (/silo); the volume inside the wall "
+                    "needs the silo radius and floor height",
+                    a.run));
   }
   surface::VolumeOptions options = a.options;
   if (a.keep_in_flight) options.bed.exclude_in_flight = false;
@@ -86,48 +88,58 @@ int run_volume(const VolumeArgs& a) {
       s = surface::analyse_frame(reader.frame(i), info, options);
     } catch (const io::InputError& e) {
       std::vector<std::string> lines;
-      for (const auto& p : e.problems()) lines.push_back(fmt::format("{} frame {}: {}", a.run, name, p));
+      for (const auto& p : e.problems())
+        lines.push_back(fmt::format("{} frame {}: {}", a.run, name, p));
       throw io::InputError(lines);
     }
     s.field.frame_name = name;
     const surface::FrameVolume& v = s.volume;
     if (writer) writer->write_frame(s.field, v);
     if (!a.mesh_dir.empty()) {
-      surface::write_ply((std::filesystem::path(a.mesh_dir) / fmt::format("frame_{}.ply", name)).string(),
-                         s.mesh, info.silo->floor_z_m);
+      surface::write_ply(
+          (std::filesystem::path(a.mesh_dir) / fmt::format("frame_{}.ply", name)).string(), s.mesh,
+          info.silo->floor_z_m);
     }
     if (a.json) {
       doc["frames"].push_back(frame_json(name, v));
     } else {
-      fmt::print("{:>8} {:>9.4f} {:>12.6g} {:>12.6g} {:>12.6g} {:>8.4f} {:>7.2f} {:>8.4f} {:>8.4f} "
-                 "{:>8.4f} {:>8.4f}\n", name, v.time_s, v.tin_volume_m3, v.envelope_volume_m3,
-                 v.particle_volume_m3, v.porosity, 100.0 * v.fill_fraction, v.heights.min_m,
-                 v.heights.max_m, v.heights.mean_m, v.heights.std_m);
+      fmt::print(
+          "{:>8} {:>9.4f} {:>12.6g} {:>12.6g} {:>12.6g} {:>8.4f} {:>7.2f} {:>8.4f} {:>8.4f} "
+          "{:>8.4f} {:>8.4f}\n",
+          name, v.time_s, v.tin_volume_m3, v.envelope_volume_m3, v.particle_volume_m3, v.porosity,
+          100.0 * v.fill_fraction, v.heights.min_m, v.heights.max_m, v.heights.mean_m,
+          v.heights.std_m);
     }
   }
-  if (a.json) fmt::print("{}", io::json_text(doc));
-  else if (writer) fmt::print("surface file: {} ({} frames)\n", a.output, writer->frame_count());
+  if (a.json)
+    fmt::print("{}", io::json_text(doc));
+  else if (writer)
+    fmt::print("surface file: {} ({} frames)\n", a.output, writer->frame_count());
   return kExitOk;
 }
 
 }  // namespace
 
 void add_volume_command(CLI::App& app, CommandAction& action) {
-  auto* cmd = app.add_subcommand(
-      "volume", "Free surface and reference volume of every frame of a run");
+  auto* cmd =
+      app.add_subcommand("volume", "Free surface and reference volume of every frame of a run");
   auto args = std::make_shared<VolumeArgs>();
   cmd->add_option("run", args->run, "Run file written by `silosense simulate` (RUN.h5)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output,
                   "Write the height fields to this surface file (docs/surface.md)");
   cmd->add_option("--mesh-dir", args->mesh_dir,
                   "Write each frame's TIN as DIR/frame_NNNNNN.ply (ParaView, CloudCompare)");
   cmd->add_flag("--json", args->json, "Machine-readable output on stdout");
-  cmd->add_option("--spacing", args->options.grid.spacing_m, "Grid spacing [m] (default: a fraction of the "
-                  "smallest radius)")->check(CLI::PositiveNumber);
+  cmd->add_option("--spacing", args->options.grid.spacing_m,
+                  "Grid spacing [m] (default: a fraction of the "
+                  "smallest radius)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--spacing-fraction", args->options.grid.spacing_fraction,
                   "Grid spacing as a fraction of the smallest radius")
-      ->capture_default_str()->check(CLI::Range(0.01, 10.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 10.0));
   cmd->add_option("--smoothing", args->options.smoothing_scale_m,
                   "Scale [m] of the smoothed-surface volume (default: one mean diameter)")
       ->check(CLI::PositiveNumber);

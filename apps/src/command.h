@@ -2,7 +2,6 @@
 // Each subcommand lives in its own file and registers itself on the CLI11 app. The callback
 // returns the process exit code: 0 ok, 1 runtime failure, 2 bad input or usage.
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <memory>
 

@@ -1,7 +1,6 @@
 #pragma once
 // One-line progress on stderr for long runs: phase, simulated time, rate and ETA.
 #include <fmt/core.h>
-
 #include <unistd.h>
 
 #include <cstdio>
@@ -13,10 +12,14 @@ namespace silosense::app {
 
 inline const char* phase_name(scenario::SiloPhase p) {
   switch (p) {
-    case scenario::SiloPhase::kFill: return "fill";
-    case scenario::SiloPhase::kSettle: return "settle";
-    case scenario::SiloPhase::kDischarge: return "discharge";
-    case scenario::SiloPhase::kDone: return "done";
+    case scenario::SiloPhase::kFill:
+      return "fill";
+    case scenario::SiloPhase::kSettle:
+      return "settle";
+    case scenario::SiloPhase::kDischarge:
+      return "discharge";
+    case scenario::SiloPhase::kDone:
+      return "done";
   }
   return "";
 }

@@ -6,42 +6,59 @@
 
 namespace silosense::app {
 
-void add_run_settings_options(CLI::App& cmd, optimize::RunSettings& s, const RunSettingsOptionSet& which) {
-  cmd.add_option("--estimator", s.estimator, "mean, voronoi, tin, cone, learned, pod")->capture_default_str();
-  cmd.add_option("--objective", s.objective, "Aggregate: mean, rms, max, p95")->capture_default_str();
+void add_run_settings_options(CLI::App& cmd, optimize::RunSettings& s,
+                              const RunSettingsOptionSet& which) {
+  cmd.add_option("--estimator", s.estimator, "mean, voronoi, tin, cone, learned, pod")
+      ->capture_default_str();
+  cmd.add_option("--objective", s.objective, "Aggregate: mean, rms, max, p95")
+      ->capture_default_str();
   if (which.scale) {
-    cmd.add_option("--scale", s.scale, "Errors relative to the current volume or the capacity: current or capacity")
+    cmd.add_option("--scale", s.scale,
+                   "Errors relative to the current volume or the capacity: current or capacity")
         ->capture_default_str();
   }
   cmd.add_option("--silo-height", s.silo_height_m, "Capacity height H [m]; default from the runs");
-  cmd.add_option("--repose-deg", s.repose_angle_deg, "Angle of repose for the cone estimator")->capture_default_str();
-  cmd.add_option("--ridge", s.ridge_lambda, "Relative ridge penalty of learned/pod")->capture_default_str();
-  cmd.add_option("--pod-modes", s.pod_modes, "Surface modes of the pod estimator")->capture_default_str();
-  cmd.add_option("--tin-wall", s.tin_wall, "TIN wall model: nearest or cone")->capture_default_str();
-  cmd.add_option("--sensor", s.sensor, "Sensor model: laser, plumb-bob, radar")->capture_default_str();
-  cmd.add_option("--footprint", s.footprint_radius_m, "Plumb-bob disc radius [m]")->capture_default_str();
-  cmd.add_option("--beam-deg", s.beam_half_angle_deg, "Radar beam half-angle [deg]")->capture_default_str();
-  cmd.add_option("--mount-height", s.mount_height_m, "Radar mount height [m]; default the silo height");
+  cmd.add_option("--repose-deg", s.repose_angle_deg, "Angle of repose for the cone estimator")
+      ->capture_default_str();
+  cmd.add_option("--ridge", s.ridge_lambda, "Relative ridge penalty of learned/pod")
+      ->capture_default_str();
+  cmd.add_option("--pod-modes", s.pod_modes, "Surface modes of the pod estimator")
+      ->capture_default_str();
+  cmd.add_option("--tin-wall", s.tin_wall, "TIN wall model: nearest or cone")
+      ->capture_default_str();
+  cmd.add_option("--sensor", s.sensor, "Sensor model: laser, plumb-bob, radar")
+      ->capture_default_str();
+  cmd.add_option("--footprint", s.footprint_radius_m, "Plumb-bob disc radius [m]")
+      ->capture_default_str();
+  cmd.add_option("--beam-deg", s.beam_half_angle_deg, "Radar beam half-angle [deg]")
+      ->capture_default_str();
+  cmd.add_option("--mount-height", s.mount_height_m,
+                 "Radar mount height [m]; default the silo height");
   cmd.add_option("--noise-sigma", s.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
   cmd.add_option("--noise-bias", s.noise_bias_m, "Sensor bias [m]")->capture_default_str();
   cmd.add_option("--seed", s.seed, which.seed_help)->capture_default_str();
   if (which.gate_angles) {
-    cmd.add_option("--gate-angles", s.gate_angles_deg, "Also present every run turned by these angles [deg]")
+    cmd.add_option("--gate-angles", s.gate_angles_deg,
+                   "Also present every run turned by these angles [deg]")
         ->delimiter(',');
     cmd.add_option("--gate-angle-count", s.gate_angle_count,
                    "Present every run at N evenly spaced gate angles (0: only as recorded)")
         ->capture_default_str();
   }
   cmd.add_option("--frame-stride", s.frame_stride, "Use every N-th frame")->capture_default_str();
-  cmd.add_option("--threads", s.threads, "Threads reading the snapshots (footprint sensors)")->capture_default_str();
+  cmd.add_option("--threads", s.threads, "Threads reading the snapshots (footprint sensors)")
+      ->capture_default_str();
 }
 
 void add_mount_constraint_options(CLI::App& cmd, optimize::MountConstraints& c,
                                   std::vector<std::string>* forbidden) {
-  cmd.add_option("--clearance", c.wall_clearance_m, "Minimum distance of a sensor from the wall [m]")
+  cmd.add_option("--clearance", c.wall_clearance_m,
+                 "Minimum distance of a sensor from the wall [m]")
       ->capture_default_str();
-  cmd.add_option("--spacing", c.min_spacing_m, "Minimum distance between sensors [m]")->capture_default_str();
-  if (forbidden) cmd.add_option("--forbid", *forbidden, "Forbidden zone x,y,radius [m] (repeatable)");
+  cmd.add_option("--spacing", c.min_spacing_m, "Minimum distance between sensors [m]")
+      ->capture_default_str();
+  if (forbidden)
+    cmd.add_option("--forbid", *forbidden, "Forbidden zone x,y,radius [m] (repeatable)");
 }
 
 std::vector<optimize::ForbiddenZone> forbidden_zones(const std::vector<std::string>& texts) {
@@ -58,15 +75,22 @@ std::string SearchArgs::sensor_range_text(const optimize::SearchOptions& o) {
 void add_search_options(CLI::App& cmd, SearchArgs& a) {
   optimize::SearchOptions& o = a.options;
   cmd.add_option("--sensors", a.sensors, "Sensor count or range, e.g. 1-4")->capture_default_str();
-  cmd.add_option("--global", a.global, "Global algorithm: direct-l, crs2, isres, mlsl, none")->capture_default_str();
-  cmd.add_option("--local", a.local, "Local algorithm: bobyqa, cobyla, none")->capture_default_str();
-  cmd.add_option("--global-restarts", o.global_restarts, "Independent runs of a stochastic global algorithm (crs2, isres)")
+  cmd.add_option("--global", a.global, "Global algorithm: direct-l, crs2, isres, mlsl, none")
       ->capture_default_str();
-  cmd.add_option("--global-evaluations", o.global_evaluations_per_dim, "Budget of one global run per search dimension")
+  cmd.add_option("--local", a.local, "Local algorithm: bobyqa, cobyla, none")
       ->capture_default_str();
-  cmd.add_option("--local-evaluations", o.local_evaluations, "Budget per local polish")->capture_default_str();
-  cmd.add_option("--random-starts", o.random_starts, "Local polishes from random layouts")->capture_default_str();
-  cmd.add_option("--symmetry", o.rotational_symmetry, "Rotational symmetry of the set: 1 none, n n-fold, 0 axisymmetric")
+  cmd.add_option("--global-restarts", o.global_restarts,
+                 "Independent runs of a stochastic global algorithm (crs2, isres)")
+      ->capture_default_str();
+  cmd.add_option("--global-evaluations", o.global_evaluations_per_dim,
+                 "Budget of one global run per search dimension")
+      ->capture_default_str();
+  cmd.add_option("--local-evaluations", o.local_evaluations, "Budget per local polish")
+      ->capture_default_str();
+  cmd.add_option("--random-starts", o.random_starts, "Local polishes from random layouts")
+      ->capture_default_str();
+  cmd.add_option("--symmetry", o.rotational_symmetry,
+                 "Rotational symmetry of the set: 1 none, n n-fold, 0 axisymmetric")
       ->capture_default_str();
   add_mount_constraint_options(cmd, o.constraints, &a.forbidden);
 }
@@ -81,7 +105,8 @@ optimize::SearchOptions search_options(const SearchArgs& a) {
 }
 
 void add_dem_threads_option(CLI::App& cmd, int& threads, const std::string& what) {
-  cmd.add_option("--threads", threads, what + " (0: the scenario's run.threads, whose default 0 is all cores)")
+  cmd.add_option("--threads", threads,
+                 what + " (0: the scenario's run.threads, whose default 0 is all cores)")
       ->check(CLI::Range(0, 1024));
 }
 

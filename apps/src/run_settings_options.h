@@ -3,7 +3,6 @@
 // (optimize::RunSettings, optimize::SearchOptions, optimize::MountConstraints), so that every
 // default lives in one place: the struct's default member initialisers. `--help` shows them.
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 
@@ -54,6 +53,7 @@ optimize::SearchOptions search_options(const SearchArgs& args);
 
 // --threads of the commands that run the DEM (simulate, calibrate, demo): 0 keeps the scenario's
 // run.threads (whose own default, 0, is all cores).
-void add_dem_threads_option(CLI::App& cmd, int& threads, const std::string& what = "OpenMP threads");
+void add_dem_threads_option(CLI::App& cmd, int& threads,
+                            const std::string& what = "OpenMP threads");
 
 }  // namespace silosense::app

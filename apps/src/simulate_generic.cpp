@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "command.h"
-#include "silosense/scenario/scenario.h"
 #include "silosense/io/snapshot_file.h"
+#include "silosense/scenario/scenario.h"
 
 namespace silosense::app {
 

@@ -8,10 +8,10 @@
 #include <fstream>
 
 #include "command.h"
-#include "silosense/report/gnuplot.h"
-#include "silosense/scenario/triaxial.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
+#include "silosense/report/gnuplot.h"
+#include "silosense/scenario/triaxial.h"
 
 namespace silosense::app {
 namespace {
@@ -29,9 +29,10 @@ void write_file(const fs::path& path, const std::string& text) {
   std::ofstream os(path, std::ios::binary | std::ios::trunc);
   os << text;
   if (!os)
-    throw io::InputError(fmt::format("{}: cannot write; check that the folder exists and is "
-                                     "writable (-o)",
-                                     path.string()));
+    throw io::InputError(
+        fmt::format("{}: cannot write; check that the folder exists and is "
+                    "writable (-o)",
+                    path.string()));
 }
 
 std::string samples_csv(const scenario::TriaxialResult& r) {
@@ -112,8 +113,8 @@ int simulate_triaxial(const io::TomlDocument& doc, const std::string& output, in
   const fs::path stem = output_stem(output);
   const fs::path dir = stem.has_parent_path() ? stem.parent_path() : fs::path(".");
   if (!fs::is_directory(dir))
-    throw io::InputError(fmt::format("-o {}: folder {} does not exist; create it first", output,
-                                     dir.string()));
+    throw io::InputError(
+        fmt::format("-o {}: folder {} does not exist; create it first", output, dir.string()));
   scenario::TriaxialOptions options;
   options.threads = threads;
   auto last = std::chrono::steady_clock::now();
@@ -138,14 +139,14 @@ int simulate_triaxial(const io::TomlDocument& doc, const std::string& output, in
     fmt::print(stderr, "warning: figure skipped: {}\n", e.what());
   }
   fmt::print("{}\n", r.message);
-  fmt::print("E (unload) = {:.4g} GPa, E (reload) = {:.4g} GPa, nu = {:.3f}; first loading "
-             "{:.3g}-{:.3g} %: E = {:.4g} GPa, nu = {:.3f}; peak deviatoric "
-             "stress = {:.4g} kPa; porosity {:.3f}; {} steps of {:.3g} s in {:.1f} s wall time\n",
-             1e-9 * r.young_modulus_pa, 1e-9 * r.young_modulus_reload_pa, r.poisson_ratio,
-             100.0 * scenario.loading.loading_fit_from, 100.0 * scenario.loading.loading_fit_to,
-             1e-9 * r.young_modulus_loading_pa, r.poisson_ratio_loading,
-             1e-3 * r.peak_deviatoric_stress_pa, r.sample_porosity, r.steps, r.time_step_s,
-             r.wall_time_s);
+  fmt::print(
+      "E (unload) = {:.4g} GPa, E (reload) = {:.4g} GPa, nu = {:.3f}; first loading "
+      "{:.3g}-{:.3g} %: E = {:.4g} GPa, nu = {:.3f}; peak deviatoric "
+      "stress = {:.4g} kPa; porosity {:.3f}; {} steps of {:.3g} s in {:.1f} s wall time\n",
+      1e-9 * r.young_modulus_pa, 1e-9 * r.young_modulus_reload_pa, r.poisson_ratio,
+      100.0 * scenario.loading.loading_fit_from, 100.0 * scenario.loading.loading_fit_to,
+      1e-9 * r.young_modulus_loading_pa, r.poisson_ratio_loading,
+      1e-3 * r.peak_deviatoric_stress_pa, r.sample_porosity, r.steps, r.time_step_s, r.wall_time_s);
   fmt::print("-> {}.csv, {}.json, {}\n", (dir / id).string(), (dir / id).string(), figure);
   return r.consolidated ? kExitOk : kExitFailure;
 }

@@ -32,10 +32,10 @@
 #include <vector>
 
 #include "silosense/dem/engine.h"
-#include "silosense/scenario/silo_run.h"
-#include "silosense/scenario/silo_spec.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/snapshot_file.h"
+#include "silosense/scenario/silo_run.h"
+#include "silosense/scenario/silo_spec.h"
 
 using namespace silosense;
 using namespace silosense::dem;

@@ -1,4 +1,4 @@
-// Height field speed (issue 5: a 50,000-particle frame at the default spacing in under 0.1 s on
+// Height field speed (a 50,000-particle frame at the default spacing in under 0.1 s on
 // one core): builds the bed index and the ray-cast height field of an FCC bed, best of N runs,
 // and prints the figure beside the target. A figure, not a pass/fail test.
 //   build/bench/surface/height_field_bench [particles=50000] [repeats=5]
@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   const double wall = 0.3;
   auto frame = surface::test::fcc_bed(wall, 0.01, 1.2, 0.3, 0.3, 11);
   if (frame.size() < n) {
-    std::fprintf(stderr, "the synthetic bed holds %zu particles, fewer than %zu\n", frame.size(), n);
+    std::fprintf(stderr, "the synthetic bed holds %zu particles, fewer than %zu\n", frame.size(),
+                 n);
     return 2;
   }
   frame.position.resize(n);
@@ -35,8 +36,9 @@ int main(int argc, char** argv) {
     best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
     cells = field.nx * field.ny;
   }
-  std::printf("height field: %zu particles, %zu grid cells, best of %d: %.4f s (target < 0.1 s on "
-              "one core)\n",
-              n, cells, repeats, best);
+  std::printf(
+      "height field: %zu particles, %zu grid cells, best of %d: %.4f s (target < 0.1 s on "
+      "one core)\n",
+      n, cells, repeats, best);
   return 0;
 }

@@ -67,9 +67,11 @@ void check_run(const RunSettings& r, io::Problems& problems) {
     if (!ok) problems.add(line);
   };
   need(r.duration_s >= 0.0, fmt::format("run.duration_s = {} must be >= 0", r.duration_s));
-  need(r.output_every_s >= 0.0, fmt::format("run.output_every_s = {} must be >= 0", r.output_every_s));
+  need(r.output_every_s >= 0.0,
+       fmt::format("run.output_every_s = {} must be >= 0", r.output_every_s));
   if (r.time_step_s) {
-    need(*r.time_step_s > 0.0, fmt::format("run.time_step_s = {} must be > 0 or \"auto\"", *r.time_step_s));
+    need(*r.time_step_s > 0.0,
+         fmt::format("run.time_step_s = {} must be > 0 or \"auto\"", *r.time_step_s));
   }
   need(r.time_step_safety > 0.0 && r.time_step_safety <= 1.0,
        fmt::format("run.time_step_safety = {} must be in (0, 1]", r.time_step_safety));
@@ -101,7 +103,8 @@ double max_damping_ratio(const std::vector<Material>& materials,
   auto take = [&](std::int32_t index) {
     const Material& m = materials[static_cast<std::size_t>(index)];
     if (hertz)
-      beta = std::max(beta, 0.5 * restitution_damping_factor(m.restitution, options.normal_tension));
+      beta =
+          std::max(beta, 0.5 * restitution_damping_factor(m.restitution, options.normal_tension));
     else
       beta = std::max({beta, m.damping_normal, m.damping_shear});
   };
@@ -191,7 +194,8 @@ Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
       continue;
     }
     const std::int64_t id = q.id >= 0 ? q.id : static_cast<std::int64_t>(i);
-    if (!ids.insert(id).second) problems.add(fmt::format("particle[{}].id = {} is used twice", i, id));
+    if (!ids.insert(id).second)
+      problems.add(fmt::format("particle[{}].id = {} is used twice", i, id));
     init_particle(p, i, q, it->second, m.density, id);
     used_materials.insert(it->second);
   }
@@ -232,14 +236,14 @@ Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
       [&](const auto& l) {
         for (auto a : used_materials) {
           for (auto b : used_materials) {
-            k_max = std::max(k_max, l.stiffness_bound(static_cast<std::size_t>(a),
-                                                      static_cast<std::size_t>(b), 0.5 * r_max,
-                                                      s.run.max_overlap_ratio));
+            k_max = std::max(
+                k_max, l.stiffness_bound(static_cast<std::size_t>(a), static_cast<std::size_t>(b),
+                                         0.5 * r_max, s.run.max_overlap_ratio));
           }
           for (auto b : wall_materials) {
-            k_max = std::max(k_max, l.stiffness_bound(static_cast<std::size_t>(a),
-                                                      static_cast<std::size_t>(b), r_max,
-                                                      s.run.max_overlap_ratio));
+            k_max = std::max(
+                k_max, l.stiffness_bound(static_cast<std::size_t>(a), static_cast<std::size_t>(b),
+                                         r_max, s.run.max_overlap_ratio));
           }
         }
       },
@@ -268,8 +272,9 @@ Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
   } else {
     s.dt = s.run.time_step_safety * s.dt_critical;
     if (!std::isfinite(s.dt)) {
-      problems.add("run.time_step_s = \"auto\" needs at least one particle with a stiff material; "
-                   "give run.time_step_s as a number");
+      problems.add(
+          "run.time_step_s = \"auto\" needs at least one particle with a stiff material; "
+          "give run.time_step_s as a number");
     }
   }
   problems.throw_if_any();
@@ -332,8 +337,10 @@ void Engine::Impl::rebuild(const std::vector<char>* erase) {
   if (erase) {
     std::size_t kept = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if ((*erase)[i]) s.removed_mass += p.mass(i);
-      else old_of_new[kept++] = old_of_new[i];
+      if ((*erase)[i])
+        s.removed_mass += p.mass(i);
+      else
+        old_of_new[kept++] = old_of_new[i];
     }
     old_of_new.resize(kept);
     p.erase_flagged(*erase);
@@ -400,7 +407,8 @@ void Engine::step() {
   auto kick = [&](auto damp) {
     impl_->compute_forces([&](std::size_t i) {
       p.velocity[i] += half * damp(p.force[i], p.velocity_pred[i]) * p.inv_mass[i];
-      p.angular_velocity[i] += half * damp(p.torque[i], p.angular_velocity_pred[i]) * p.inv_inertia[i];
+      p.angular_velocity[i] +=
+          half * damp(p.torque[i], p.angular_velocity_pred[i]) * p.inv_inertia[i];
     });
   };
   if (alpha == 0.0) {
@@ -446,8 +454,8 @@ WallId Engine::wall(std::string_view name) const {
   const EngineState& s = impl_->s;
   for (std::size_t w = 0; w < s.walls.size(); ++w)
     if (s.wall_names[w] == name) return WallId(w);
-  throw io::InputError(fmt::format("no wall named \"{}\"; the walls are: {}", name,
-                                   fmt::join(s.wall_names, ", ")));
+  throw io::InputError(
+      fmt::format("no wall named \"{}\"; the walls are: {}", name, fmt::join(s.wall_names, ", ")));
 }
 
 void Engine::remove_wall(WallId wall) {

@@ -4,7 +4,8 @@
 namespace silosense::dem {
 
 std::size_t Engine::bond_touching_pairs() {
-  return std::visit([this](const auto& l) { return l.bond_touching_pairs(impl_->s); }, *impl_->loop);
+  return std::visit([this](const auto& l) { return l.bond_touching_pairs(impl_->s); },
+                    *impl_->loop);
 }
 
 std::size_t Engine::bonded_pair_count() const {

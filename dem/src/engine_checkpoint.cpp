@@ -214,8 +214,10 @@ Engine Engine::restore(SystemSpec spec, const io::Checkpoint& in, const std::str
   spec.particles.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (material[i] < 0 || static_cast<std::size_t>(material[i]) >= spec.materials.size())
-      throw io::InputError(fmt::format("{}: particle {} has material index {}; the checkpoint is "
-                                       "damaged", file, i, material[i]));
+      throw io::InputError(
+          fmt::format("{}: particle {} has material index {}; the checkpoint is "
+                      "damaged",
+                      file, i, material[i]));
     ParticleSpec q;
     q.position = position[i];
     q.radius = radius[i];
@@ -247,16 +249,19 @@ Engine Engine::restore(SystemSpec spec, const io::Checkpoint& in, const std::str
   l.position_at_build = r.vec3s("lists.position_at_build", n);
   const std::size_t pairs = l.partner.size(), walls = l.wall_index.size();
   if (!lists_consistent(l, n, s.walls.size()))
-    throw io::InputError(fmt::format("{}: the checkpoint's neighbour lists are inconsistent; "
-                                     "the file is damaged",
-                                     file));
+    throw io::InputError(
+        fmt::format("{}: the checkpoint's neighbour lists are inconsistent; "
+                    "the file is damaged",
+                    file));
   s.skin = r.real("lists.skin_m");
   s.rebuilds = static_cast<std::size_t>(r.integer("lists.rebuilds"));
 
   ContactSlots& c = s.slots;
   if (r.integer("slots.stride") != c.stride)
-    throw io::InputError(fmt::format("{}: contact history width differs from the model's; the "
-                                     "checkpoint is damaged", file));
+    throw io::InputError(
+        fmt::format("{}: contact history width differs from the model's; the "
+                    "checkpoint is damaged",
+                    file));
   const auto stride = static_cast<std::size_t>(c.stride);
   c.history = r.reals("slots.history", pairs * stride);
   c.force = r.vec3s("slots.force", pairs);

@@ -6,8 +6,8 @@
 
 #include "contact_loop.h"
 #include "engine_state.h"
-#include "silosense/dem/engine.h"
 #include "silosense/dem/contact_bond.h"
+#include "silosense/dem/engine.h"
 #include "silosense/dem/hertz_mindlin.h"
 #include "silosense/dem/linear_pfc.h"
 #include "silosense/dem/rolling_resistance.h"
@@ -17,8 +17,8 @@ namespace silosense::dem {
 // One alternative per registered model; std::visit picks the instantiation once per pass.
 using AnyContactLoop =
     std::variant<ContactLoop<LinearPfc>, ContactLoop<HertzMindlin>,
-                 ContactLoop<WithRollingEpsd<LinearPfc>>, ContactLoop<WithRollingEpsd<HertzMindlin>>,
-                 ContactLoop<LinearPfcBond>>;
+                 ContactLoop<WithRollingEpsd<LinearPfc>>,
+                 ContactLoop<WithRollingEpsd<HertzMindlin>>, ContactLoop<LinearPfcBond>>;
 
 // Writes particle i of the store from its spec: state at rest of forces, mass and inertia of a
 // solid sphere of the material's density. Shared by the constructor and add_particles.

@@ -11,7 +11,9 @@ namespace {
 
 io::Vec3 to_io(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-std::string fmt_vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x(), v.y(), v.z()); }
+std::string fmt_vec(const Vec3& v) {
+  return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x(), v.y(), v.z());
+}
 
 }  // namespace
 
@@ -149,10 +151,11 @@ void Engine::check_guards() const {
         const double r = s.slots.wall_overlap[w] / p.radius[i];
         if (r > worst) {
           worst = r;
-          where = fmt::format("between particle id {} at {} (velocity {}) and wall \"{}\" "
-                              "(force {:.3g} N)",
-                              p.id[i], fmt_vec(p.position[i]), fmt_vec(p.velocity[i]),
-                              s.wall_names[l.wall_index[w]], s.slots.wall_force[w].norm());
+          where = fmt::format(
+              "between particle id {} at {} (velocity {}) and wall \"{}\" "
+              "(force {:.3g} N)",
+              p.id[i], fmt_vec(p.position[i]), fmt_vec(p.velocity[i]),
+              s.wall_names[l.wall_index[w]], s.slots.wall_force[w].norm());
         }
       }
     }

@@ -25,9 +25,10 @@ void Engine::add_particles(const std::vector<ParticleSpec>& particles) {
     for (std::size_t m = 0; m < s.materials.size(); ++m)
       if (s.materials[m].name == q.material) mat = static_cast<std::int32_t>(m);
     if (mat < 0 || !(q.radius > 0.0) || q.id < 0 || !ids.insert(q.id).second) {
-      problems.add(fmt::format("added particle {} (id {}): unknown material \"{}\", radius {} or "
-                               "id not new",
-                               k, q.id, q.material, q.radius));
+      problems.add(
+          fmt::format("added particle {} (id {}): unknown material \"{}\", radius {} or "
+                      "id not new",
+                      k, q.id, q.material, q.radius));
       continue;
     }
     init_particle(p, i, q, mat, s.materials[static_cast<std::size_t>(mat)].density, q.id);

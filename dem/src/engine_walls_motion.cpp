@@ -57,8 +57,8 @@ namespace {
 
 const PreparedWall& checked_wall(const EngineState& s, std::size_t wall, const char* what) {
   if (wall >= s.walls.size())  // a handle of another engine
-    throw io::InputError(fmt::format("{}: no wall {} (the engine has {})", what, wall,
-                                     s.walls.size()));
+    throw io::InputError(
+        fmt::format("{}: no wall {} (the engine has {})", what, wall, s.walls.size()));
   return s.walls[wall];
 }
 
@@ -69,9 +69,10 @@ void Engine::set_wall_velocity(WallId id, const Vec3& velocity_m_s) {
   EngineState& s = impl_->s;
   const PreparedWall& w = checked_wall(s, wall, "set_wall_velocity");
   if (!w.is_plane() && !w.is_cylinder() && velocity_m_s.squaredNorm() > 0.0)
-    throw io::InputError(fmt::format("set_wall_velocity: wall {} ({}) is neither a plane nor a "
-                                     "cylinder; only those move",
-                                     wall, s.wall_names[wall]));
+    throw io::InputError(
+        fmt::format("set_wall_velocity: wall {} ({}) is neither a plane nor a "
+                    "cylinder; only those move",
+                    wall, s.wall_names[wall]));
   s.walls[wall].set_velocity(velocity_m_s);
 }
 

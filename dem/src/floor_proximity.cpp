@@ -16,8 +16,8 @@ bool inside_polygon(const std::vector<std::array<double, 2>>& p, double x, doubl
   return true;
 }
 
-std::array<double, 2> closest_on_polygon_rim(const std::vector<std::array<double, 2>>& p,
-                                             double x, double y) {
+std::array<double, 2> closest_on_polygon_rim(const std::vector<std::array<double, 2>>& p, double x,
+                                             double y) {
   std::array<double, 2> best{p[0][0], p[0][1]};
   double best_d2 = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < p.size(); ++k) {

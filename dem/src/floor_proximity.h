@@ -9,7 +9,6 @@ namespace silosense::dem {
 // Distance and normal from the floor to the centre x, with `open[k]` telling whether hole k is
 // open (a closed hole is floor). Exact for convex polygon and circular holes: outside every open
 // hole the nearest point is the projection; inside one it lies on that hole's rim.
-WallProximity floor_proximity(const FloorWall& floor, const std::vector<char>& open,
-                              const Vec3& x);
+WallProximity floor_proximity(const FloorWall& floor, const std::vector<char>& open, const Vec3& x);
 
 }  // namespace silosense::dem

@@ -28,7 +28,8 @@ double hertz_restitution(double damping_factor, bool normal_tension) {
     const double xn = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
     const double vn = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
     if (xn <= 0.0) return std::max(-vn, 0.0);
-    if (!normal_tension && v < 0.0 && accel(xn, vn) >= 0.0) return -vn;  // force is zero: free flight
+    if (!normal_tension && v < 0.0 && accel(xn, vn) >= 0.0)
+      return -vn;                          // force is zero: free flight
     if (v < 0.0 && vn >= 0.0) return 0.0;  // captured (tension with heavy damping)
     x = xn;
     v = vn;

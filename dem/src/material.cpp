@@ -23,10 +23,11 @@ io::MaterialRecord Material::record() const {
 
 void check_range(io::Problems& problems, const Material& m, const char* key, double value,
                  double min, double max, bool min_open, bool max_open) {
-  const bool ok = (min_open ? value > min : value >= min) && (max_open ? value < max : value <= max);
+  const bool ok =
+      (min_open ? value > min : value >= min) && (max_open ? value < max : value <= max);
   if (ok) return;
-  problems.add(fmt::format("material.{}.{} = {} is out of range: must be in {}{}, {}{}", m.name, key,
-                           value, min_open ? "(" : "[", min, max, max_open ? ")" : "]"));
+  problems.add(fmt::format("material.{}.{} = {} is out of range: must be in {}{}, {}{}", m.name,
+                           key, value, min_open ? "(" : "[", min, max, max_open ? ")" : "]"));
 }
 
 }  // namespace silosense::dem

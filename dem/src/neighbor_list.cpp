@@ -40,7 +40,9 @@ CellGrid make_grid(const ParticleStore& p, double min_cell) {
   for (;;) {
     for (int d = 0; d < 3; ++d) g.dims[d] = static_cast<long>(extent[d] / g.cell) + 1;
     if (static_cast<double>(g.dims[0]) * static_cast<double>(g.dims[1]) *
-            static_cast<double>(g.dims[2]) <= cap) break;
+            static_cast<double>(g.dims[2]) <=
+        cap)
+      break;
     g.cell *= 1.25;
   }
   const std::size_t cells = static_cast<std::size_t>(g.dims[0] * g.dims[1] * g.dims[2]);
@@ -57,7 +59,8 @@ CellGrid make_grid(const ParticleStore& p, double min_cell) {
   for (std::size_t c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
   g.members.resize(n);
   std::vector<std::uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) g.members[fill[g.cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    g.members[fill[g.cell_of[i]]++] = static_cast<std::uint32_t>(i);
   return g;
 }
 
@@ -120,9 +123,10 @@ std::vector<std::uint32_t> cell_order(const ParticleStore& p, double cell_size) 
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const long c = g.cell_of[i];
-    const std::array<long, 3> at{c % g.dims[0], (c / g.dims[0]) % g.dims[1], c / (g.dims[0] * g.dims[1])};
-    key[i] = static_cast<std::uint64_t>((at[axis[2]] * g.dims[axis[1]] + at[axis[1]]) * g.dims[axis[0]] +
-                                        at[axis[0]]);
+    const std::array<long, 3> at{c % g.dims[0], (c / g.dims[0]) % g.dims[1],
+                                 c / (g.dims[0] * g.dims[1])};
+    key[i] = static_cast<std::uint64_t>(
+        (at[axis[2]] * g.dims[axis[1]] + at[axis[1]]) * g.dims[axis[0]] + at[axis[0]]);
   }
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);

@@ -20,7 +20,8 @@ Vec3 closest_on_segment(const Vec3& x, const Vec3& a, const Vec3& b) {
 }  // namespace
 
 PreparedWall::PreparedWall(const WallSpec& spec, std::size_t index, io::Problems& problems) {
-  const std::string where = fmt::format("wall[{}]{}", index, spec.name.empty() ? "" : " (" + spec.name + ")");
+  const std::string where =
+      fmt::format("wall[{}]{}", index, spec.name.empty() ? "" : " (" + spec.name + ")");
   if (const auto* plane = std::get_if<PlaneWall>(&spec.geometry)) {
     kind_ = Kind::kPlane;
     point_ = plane->point;
@@ -58,15 +59,15 @@ PreparedWall::PreparedWall(const WallSpec& spec, std::size_t index, io::Problems
     for (const Vec3& v : vertices_) size = std::max(size, (v - centroid).norm());
     for (std::size_t k = 0; k < n; ++k) {
       if (std::abs((vertices_[k] - centroid).dot(normal_)) > 1e-9 * size) {
-        problems.add(fmt::format("{}.vertices[{}] is off the polygon's plane; polygons must be planar",
-                                 where, k));
+        problems.add(fmt::format(
+            "{}.vertices[{}] is off the polygon's plane; polygons must be planar", where, k));
       }
       const Vec3 edge = vertices_[(k + 1) % n] - vertices_[k];
       const Vec3 out = edge.cross(normal_).normalized();
       edge_normals_.push_back(out);
       if ((vertices_[(k + 2) % n] - vertices_[k]).dot(out) > 1e-12 * size) {
-        problems.add(fmt::format("{}.vertices: the polygon is not convex at vertex {}", where,
-                                 (k + 1) % n));
+        problems.add(
+            fmt::format("{}.vertices: the polygon is not convex at vertex {}", where, (k + 1) % n));
       }
     }
   } else if (const auto* floor = std::get_if<FloorWall>(&spec.geometry)) {
@@ -80,10 +81,13 @@ PreparedWall::PreparedWall(const WallSpec& spec, std::size_t index, io::Problems
       if (h.name.empty()) h.name = fmt::format("hole{}", k);
       for (std::size_t j = 0; j < k; ++j)
         if (floor_.holes[j].name == h.name)
-          problems.add(fmt::format("{}.holes[{}]: name \"{}\" is taken by holes[{}]; names must be "
-                                   "unique in a floor", where, k, h.name, j));
+          problems.add(
+              fmt::format("{}.holes[{}]: name \"{}\" is taken by holes[{}]; names must be "
+                          "unique in a floor",
+                          where, k, h.name, j));
       if (h.circle ? !(h.radius > 0.0) : h.polygon.size() < 3)
-        problems.add(fmt::format("{}.holes[{}] needs a positive radius or at least 3 points", where, k));
+        problems.add(
+            fmt::format("{}.holes[{}] needs a positive radius or at least 3 points", where, k));
     }
   } else {
     kind_ = Kind::kCylinder;

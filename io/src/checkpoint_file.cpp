@@ -18,9 +18,10 @@ namespace silosense::io {
 namespace {
 // What to do with a checkpoint this build cannot continue from.
 std::string writer_fix(const std::string& tool_version) {
-  return fmt::format("re-run the scenario without --resume, or resume with the silosense that "
-                     "wrote it ({})",
-                     tool_version.empty() ? "its version is not recorded" : tool_version);
+  return fmt::format(
+      "re-run the scenario without --resume, or resume with the silosense that "
+      "wrote it ({})",
+      tool_version.empty() ? "its version is not recorded" : tool_version);
 }
 
 template <class T>
@@ -28,10 +29,11 @@ const T& entry(const std::map<std::string, T>& m, const std::string& key, const 
                const char* kind) {
   const auto it = m.find(key);
   if (it == m.end())
-    throw InputError(fmt::format("{}: checkpoint entry \"{}\" ({}) is missing, so the file is "
-                                 "not a checkpoint of this kind of run or was written by another "
-                                 "silosense; {}",
-                                 c.source, key, kind, writer_fix(c.tool_version)));
+    throw InputError(
+        fmt::format("{}: checkpoint entry \"{}\" ({}) is missing, so the file is "
+                    "not a checkpoint of this kind of run or was written by another "
+                    "silosense; {}",
+                    c.source, key, kind, writer_fix(c.tool_version)));
   return it->second;
 }
 
@@ -39,15 +41,17 @@ template <class V>
 const V& sized(const V& v, const std::string& key, std::optional<std::size_t> size,
                const std::string& file) {
   if (size && v.size() != *size)
-    throw InputError(fmt::format("{}: checkpoint entry \"{}\" has {} values where {} belong; the "
-                                 "file is damaged",
-                                 file, key, v.size(), *size));
+    throw InputError(
+        fmt::format("{}: checkpoint entry \"{}\" has {} values where {} belong; the "
+                    "file is damaged",
+                    file, key, v.size(), *size));
   return v;
 }
 
 void check_key(const std::string& key) {
   if (key.empty() || key.find('/') != std::string::npos)
-    throw RuntimeFailure(fmt::format("internal: checkpoint key \"{}\" must be non-empty without '/'", key));
+    throw RuntimeFailure(
+        fmt::format("internal: checkpoint key \"{}\" must be non-empty without '/'", key));
 }
 
 // Data reaches the disk before the rename makes it the checkpoint.
@@ -108,8 +112,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec)
-    throw RuntimeFailure(fmt::format("{}: cannot rename the new checkpoint into place: {}", path,
-                                     ec.message()));
+    throw RuntimeFailure(
+        fmt::format("{}: cannot rename the new checkpoint into place: {}", path, ec.message()));
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
@@ -118,9 +122,10 @@ Checkpoint read_checkpoint(const std::string& path) {
     throw InputError(fmt::format("{}: no such checkpoint file", path));
   h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!file.valid())
-    throw InputError(fmt::format("{}: not an HDF5 file (or damaged); give a checkpoint written "
-                                 "by `silosense simulate --checkpoint-every`",
-                                 path));
+    throw InputError(
+        fmt::format("{}: not an HDF5 file (or damaged); give a checkpoint written "
+                    "by `silosense simulate --checkpoint-every`",
+                    path));
   const hid_t f = file.get();
   if (h5::read_attr_string(f, "format").value_or("") != kCheckpointFormat)
     throw InputError(fmt::format("{}: not a silosense checkpoint (format attribute is not \"{}\")",

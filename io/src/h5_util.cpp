@@ -7,14 +7,29 @@ namespace silosense::io::h5 {
 void Handle::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id_);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id_);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id_);
+      break;
+    default:
+      break;
   }
   id_ = H5I_INVALID_HID;
 }
@@ -132,12 +147,12 @@ std::vector<std::string> member_names(hid_t group) {
 }
 
 namespace {
-void write_array(hid_t loc, const std::string& name, hid_t type, const void* data,
-                 std::size_t rows, std::size_t cols) {
+void write_array(hid_t loc, const std::string& name, hid_t type, const void* data, std::size_t rows,
+                 std::size_t cols) {
   hsize_t dims[2] = {rows, cols};
   Handle space(H5Screate_simple(cols > 0 ? 2 : 1, dims, nullptr));
-  Handle ds(H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                       H5P_DEFAULT));
+  Handle ds(
+      H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
   if (!ds.valid()) throw RuntimeFailure("HDF5: cannot create dataset " + name);
   if (rows > 0) check(H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
 }
@@ -194,8 +209,8 @@ void create_series(hid_t loc, const std::string& name, hid_t type) {
   Handle space(H5Screate_simple(1, dims, maxdims));
   Handle plist(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_chunk(plist.get(), 1, chunk);
-  Handle ds(H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, plist.get(),
-                       H5P_DEFAULT));
+  Handle ds(
+      H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT));
   if (!ds.valid()) throw RuntimeFailure("HDF5: cannot create series " + name);
 }
 

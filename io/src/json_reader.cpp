@@ -13,14 +13,22 @@ namespace {
 // "an array", "a string", ... for messages.
 std::string type_phrase(const nlohmann::json& v) {
   switch (v.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::object: return "an object";
-    case nlohmann::json::value_t::array: return "an array";
-    case nlohmann::json::value_t::string: return "a string";
-    case nlohmann::json::value_t::boolean: return "a boolean";
-    case nlohmann::json::value_t::binary: return "binary data";
-    case nlohmann::json::value_t::discarded: return "discarded";
-    default: return "a number";
+    case nlohmann::json::value_t::null:
+      return "null";
+    case nlohmann::json::value_t::object:
+      return "an object";
+    case nlohmann::json::value_t::array:
+      return "an array";
+    case nlohmann::json::value_t::string:
+      return "a string";
+    case nlohmann::json::value_t::boolean:
+      return "a boolean";
+    case nlohmann::json::value_t::binary:
+      return "binary data";
+    case nlohmann::json::value_t::discarded:
+      return "discarded";
+    default:
+      return "a number";
   }
 }
 
@@ -29,12 +37,14 @@ std::string type_phrase(const nlohmann::json& v) {
 nlohmann::json parse_json(const std::string& text, const std::string& where) {
   // The parser itself keeps its own stack; the callback stops a document that nests too deep
   // before the tree is built (depth counts the containers around the one being opened).
-  const auto limit_depth = [&where](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {
+  const auto limit_depth = [&where](int depth, nlohmann::json::parse_event_t event,
+                                    nlohmann::json&) {
     if ((event == nlohmann::json::parse_event_t::object_start ||
          event == nlohmann::json::parse_event_t::array_start) &&
         depth >= kMaxJsonDepth) {
-      throw InputError(fmt::format("{}: not valid JSON: arrays and objects nest deeper than {} levels",
-                                   where, kMaxJsonDepth));
+      throw InputError(
+          fmt::format("{}: not valid JSON: arrays and objects nest deeper than {} levels", where,
+                      kMaxJsonDepth));
     }
     return true;
   };
@@ -43,7 +53,8 @@ nlohmann::json parse_json(const std::string& text, const std::string& where) {
   } catch (const nlohmann::json::parse_error& e) {
     // what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."
     std::string what = e.what();
-    if (const auto close = what.find("] "); what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
+    if (const auto close = what.find("] ");
+        what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
       what.erase(0, close + 2);
     throw InputError(fmt::format("{}: not valid JSON: {} (byte {})", where, what, e.byte));
   }
@@ -57,7 +68,8 @@ nlohmann::json read_json_file(const std::string& path, const std::string& what) 
   return parse_json(buffer.str(), path);
 }
 
-JsonNode::JsonNode(const nlohmann::json& value, std::string where, nlohmann::json::json_pointer pointer)
+JsonNode::JsonNode(const nlohmann::json& value, std::string where,
+                   nlohmann::json::json_pointer pointer)
     : value_(&value), where_(std::move(where)), pointer_(std::move(pointer)) {}
 
 std::string JsonNode::pointer() const {

@@ -111,9 +111,10 @@ class GzLines {
     int err = Z_OK;
     const char* msg = gzerror(file_, &err);
     if (err != Z_OK && err != Z_STREAM_END)
-      throw InputError(fmt::format("{}:{}: the gzip data is damaged or cut off (zlib: {}); copy "
-                                   "or compress the dump again",
-                                   path_, line_no_ + 1, msg));
+      throw InputError(
+          fmt::format("{}:{}: the gzip data is damaged or cut off (zlib: {}); copy "
+                      "or compress the dump again",
+                      path_, line_no_ + 1, msg));
   }
 
   std::string path_;
@@ -183,9 +184,10 @@ std::string map_columns(const DumpFrameInfo& f, ColumnMap& m) {
     }
   }
   if (!have_position)
-    return fmt::format("the ATOMS header has no positions; it needs x y z (or xu yu zu, or "
-                       "scaled xs ys zs) ({})",
-                       kDumpExample);
+    return fmt::format(
+        "the ATOMS header has no positions; it needs x y z (or xu yu zu, or "
+        "scaled xs ys zs) ({})",
+        kDumpExample);
   if (m.scaled && (!f.has_box || f.triclinic))
     return "scaled positions (xs ys zs) need an orthogonal ITEM: BOX BOUNDS before ITEM: ATOMS; "
            "dump x y z instead";
@@ -195,9 +197,10 @@ std::string map_columns(const DumpFrameInfo& f, ColumnMap& m) {
     m.diameter = m.radius >= 0;
   }
   if (m.radius < 0)
-    return fmt::format("the ATOMS header has no 'radius' or 'diameter' column; add radius to "
-                       "the dump command ({})",
-                       kDumpExample);
+    return fmt::format(
+        "the ATOMS header has no 'radius' or 'diameter' column; add radius to "
+        "the dump command ({})",
+        kDumpExample);
   if (auto e = map_triple(cols, {"vx", "vy", "vz"}, m.velocity); !e.empty()) return e;
   if (auto e = map_triple(cols, {"omegax", "omegay", "omegaz"}, m.omega); !e.empty()) return e;
   m.mass = column_of(cols, "mass");
@@ -230,8 +233,8 @@ void scan_file(std::size_t file_index, const std::string& path, const DumpReadOp
                ScanResult& out) {
   GzLines in(path);
   if (!in.is_open()) {
-    out.problems.add(fmt::format("{}: cannot open the dump ({}); check the path", path,
-                                 std::strerror(errno)));
+    out.problems.add(
+        fmt::format("{}: cannot open the dump ({}); check the path", path, std::strerror(errno)));
     return;
   }
   Header h;
@@ -334,8 +337,7 @@ void scan_file(std::size_t file_index, const std::string& path, const DumpReadOp
         double lo = 0.0, hi = 0.0, tilt = 0.0;
         if (tok.size() != want || !parse_double(tok[0], lo) || !parse_double(tok[1], hi) ||
             (want == 3 && !parse_double(tok[2], tilt))) {
-          fail(in.line(), fmt::format("BOX BOUNDS line '{:.60}' should hold {} numbers", v,
-                                      want));
+          fail(in.line(), fmt::format("BOX BOUNDS line '{:.60}' should hold {} numbers", v, want));
           return;
         }
         h.box[2 * k] = lo;
@@ -344,10 +346,10 @@ void scan_file(std::size_t file_index, const std::string& path, const DumpReadOp
       h.has_box = true;
     } else if (item.substr(0, 5) == "ATOMS") {
       if (!h.timestep || !h.atoms) {
-        fail(in.line(), fmt::format("ITEM: ATOMS without {} before it in the frame begun at "
-                                    "line {}; the dump is damaged",
-                                    !h.timestep ? "ITEM: TIMESTEP" : "ITEM: NUMBER OF ATOMS",
-                                    h.first_line));
+        fail(in.line(),
+             fmt::format("ITEM: ATOMS without {} before it in the frame begun at "
+                         "line {}; the dump is damaged",
+                         !h.timestep ? "ITEM: TIMESTEP" : "ITEM: NUMBER OF ATOMS", h.first_line));
         return;
       }
       DumpFrameInfo f;
@@ -380,9 +382,10 @@ void scan_file(std::size_t file_index, const std::string& path, const DumpReadOp
         }
       }
       if (k < f.atom_count) {
-        cut_off(fmt::format("NUMBER OF ATOMS (line {}) announces {} atoms, the file ends after "
-                            "{}",
-                            h.atoms_line, f.atom_count, k));
+        cut_off(
+            fmt::format("NUMBER OF ATOMS (line {}) announces {} atoms, the file ends after "
+                        "{}",
+                        h.atoms_line, f.atom_count, k));
         return;
       }
       out.frames.push_back(std::move(f));
@@ -401,9 +404,10 @@ void scan_file(std::size_t file_index, const std::string& path, const DumpReadOp
     return;
   }
   if (frames_in_file == 0)
-    out.problems.add(fmt::format("{}: the file is empty; give a LAMMPS/LIGGGHTS text dump with "
-                                 "at least one ITEM: TIMESTEP",
-                                 path));
+    out.problems.add(
+        fmt::format("{}: the file is empty; give a LAMMPS/LIGGGHTS text dump with "
+                    "at least one ITEM: TIMESTEP",
+                    path));
 }
 
 }  // namespace
@@ -428,9 +432,10 @@ struct LammpsDumpReader::Impl {
     if (open_files.size() >= kMaxOpenFiles) open_files.erase(open_files.begin());
     auto lines = std::make_unique<GzLines>(paths[index]);
     if (!lines->is_open())
-      throw InputError(fmt::format("{}: cannot reopen the dump ({}); was it moved or deleted "
-                                   "during the import?",
-                                   paths[index], std::strerror(errno)));
+      throw InputError(
+          fmt::format("{}: cannot reopen the dump ({}); was it moved or deleted "
+                      "during the import?",
+                      paths[index], std::strerror(errno)));
     open_files.push_back({index, std::move(lines)});
     return *open_files.back().lines;
   }
@@ -447,19 +452,17 @@ LammpsDumpReader::LammpsDumpReader(std::vector<std::string> paths, DumpReadOptio
 
   // Stable: frames of equal timestep stay in command-line and file order, so the first wins.
   auto& frames = scan.frames;
-  std::stable_sort(frames.begin(), frames.end(),
-                   [](const DumpFrameInfo& a, const DumpFrameInfo& b) {
-                     return a.timestep < b.timestep;
-                   });
+  std::stable_sort(
+      frames.begin(), frames.end(),
+      [](const DumpFrameInfo& a, const DumpFrameInfo& b) { return a.timestep < b.timestep; });
   std::size_t duplicates = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     if (!impl_->frames.empty() && impl_->frames.back().timestep == frames[i].timestep) {
       const auto& kept = impl_->frames.back();
       if (++duplicates <= kMaxNotes)
-        scan.notes.push_back(fmt::format("{}:{}: timestep {} also at {}:{}; kept the first",
-                                         impl_->paths[frames[i].file_index], frames[i].line,
-                                         frames[i].timestep, impl_->paths[kept.file_index],
-                                         kept.line));
+        scan.notes.push_back(fmt::format(
+            "{}:{}: timestep {} also at {}:{}; kept the first", impl_->paths[frames[i].file_index],
+            frames[i].line, frames[i].timestep, impl_->paths[kept.file_index], kept.line));
       continue;
     }
     impl_->frames.push_back(std::move(frames[i]));
@@ -482,9 +485,10 @@ DumpFrame LammpsDumpReader::read(std::size_t index) {
   map_columns(f, m);  // succeeded during the scan
   GzLines& in = impl_->open(f.file_index);
   if (!in.seek(f.data_offset, f.data_line))
-    throw InputError(fmt::format("{}:{}: cannot seek back to timestep {}; was the file changed "
-                                 "during the import?",
-                                 path, f.data_line, f.timestep));
+    throw InputError(
+        fmt::format("{}:{}: cannot seek back to timestep {}; was the file changed "
+                    "during the import?",
+                    path, f.data_line, f.timestep));
   const std::size_t n = f.atom_count;
   DumpFrame d;
   d.info = f;
@@ -511,13 +515,15 @@ DumpFrame LammpsDumpReader::read(std::size_t index) {
     const auto c = static_cast<std::size_t>(col);
     double v = 0.0;
     if (!parse_double(tok[c], v)) {
-      bad(fmt::format("column '{}' is '{:.40}', not a number; the dump is damaged or its ATOMS "
+      bad(
+          fmt::format("column '{}' is '{:.40}', not a number; the dump is damaged or its ATOMS "
                       "header does not match the data",
                       f.columns[c], tok[c]));
       return std::numeric_limits<double>::quiet_NaN();
     }
     if (!std::isfinite(v)) {
-      bad(fmt::format("column '{}' is {}; the run diverged before this frame, import the frames "
+      bad(
+          fmt::format("column '{}' is {}; the run diverged before this frame, import the frames "
                       "before it",
                       f.columns[c], v));
       return std::numeric_limits<double>::quiet_NaN();
@@ -536,7 +542,8 @@ DumpFrame LammpsDumpReader::read(std::size_t index) {
     }
     split(line, tok);
     if (tok.size() != m.columns) {
-      bad(fmt::format("{} values, but the ATOMS header (line {}) names {} columns; the line is "
+      bad(
+          fmt::format("{} values, but the ATOMS header (line {}) names {} columns; the line is "
                       "cut short or the header does not match the data",
                       tok.size(), f.data_line - 1, m.columns));
       continue;
@@ -549,7 +556,8 @@ DumpFrame LammpsDumpReader::read(std::size_t index) {
         d.position[i][k] = f.box[2 * k] + d.position[i][k] * (f.box[2 * k + 1] - f.box[2 * k]);
     double r = number(m.radius);
     if (m.diameter) r *= 0.5;
-    if (r <= 0.0) bad(fmt::format("{} {} is not positive", f.columns[static_cast<std::size_t>(m.radius)], r));
+    if (r <= 0.0)
+      bad(fmt::format("{} {} is not positive", f.columns[static_cast<std::size_t>(m.radius)], r));
     d.radius[i] = r;
     if (m.velocity[0] >= 0) triple(m.velocity, d.velocity[i]);
     if (m.omega[0] >= 0) triple(m.omega, d.angular_velocity[i]);
@@ -567,13 +575,14 @@ DumpFrame LammpsDumpReader::read(std::size_t index) {
     std::sort(ids.begin(), ids.end());
     const auto dup = std::adjacent_find(ids.begin(), ids.end());
     if (dup != ids.end())
-      problems.add(fmt::format("{}:{}: id {} occurs twice in timestep {}; a frame must list "
-                               "each particle once",
-                               path, f.line, *dup, f.timestep));
+      problems.add(
+          fmt::format("{}:{}: id {} occurs twice in timestep {}; a frame must list "
+                      "each particle once",
+                      path, f.line, *dup, f.timestep));
   }
   if (unlisted > 0)
-    problems.add(fmt::format("{}: ... and {} more problems in timestep {}", path, unlisted,
-                             f.timestep));
+    problems.add(
+        fmt::format("{}: ... and {} more problems in timestep {}", path, unlisted, f.timestep));
   problems.throw_if_any();
   return d;
 }
@@ -582,16 +591,18 @@ DumpImportSummary import_lammps_dumps(const std::vector<std::string>& dump_paths
                                       const std::string& out_path, const RunInfo& info,
                                       const DumpImportOptions& options) {
   if (options.timestep_s && !(*options.timestep_s > 0.0 && std::isfinite(*options.timestep_s)))
-    throw InputError(fmt::format("timestep_s = {} must be positive and finite (the dump's "
-                                 "time step in seconds)",
-                                 *options.timestep_s));
+    throw InputError(
+        fmt::format("timestep_s = {} must be positive and finite (the dump's "
+                    "time step in seconds)",
+                    *options.timestep_s));
   LammpsDumpReader reader(dump_paths, options.read);
   DumpImportSummary s;
   s.notes = reader.notes();
   s.frame_count = reader.frame_count();
   if (s.frame_count == 0)
-    throw InputError("the dumps hold no complete frame (all were dropped as truncated); "
-                     "nothing to import");
+    throw InputError(
+        "the dumps hold no complete frame (all were dropped as truncated); "
+        "nothing to import");
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::unique_ptr<SnapshotWriter> writer;

@@ -24,9 +24,10 @@ SiloGeometry read_silo(hid_t file, const std::string& path) {
   auto need = [&](const char* key) {
     auto v = h5::read_attr_double(g.get(), key);
     if (!v || !std::isfinite(*v))
-      throw InputError(fmt::format("{}: /silo lacks a finite attribute '{}'; the file is damaged "
-                                   "or was not written by silosense",
-                                   path, key));
+      throw InputError(
+          fmt::format("{}: /silo lacks a finite attribute '{}'; the file is damaged "
+                      "or was not written by silosense",
+                      path, key));
     return *v;
   };
   silo.radius_m = need("radius_m");
@@ -70,27 +71,30 @@ SnapshotReader::SnapshotReader(const std::string& path) : impl_(std::make_unique
   h5::silence_errors();
   impl_->path = path;
   if (!std::filesystem::exists(path))
-    throw InputError(fmt::format("{}: no such file; give the path of a run file written by "
-                                 "'silosense simulate' or 'silosense import'",
-                                 path));
+    throw InputError(
+        fmt::format("{}: no such file; give the path of a run file written by "
+                    "'silosense simulate' or 'silosense import'",
+                    path));
   impl_->file = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!impl_->file.valid())
-    throw InputError(fmt::format("{}: not a readable HDF5 file (truncated or damaged?); rerun "
-                                 "the simulation or restore the file",
-                                 path));
+    throw InputError(
+        fmt::format("{}: not a readable HDF5 file (truncated or damaged?); rerun "
+                    "the simulation or restore the file",
+                    path));
   const hid_t f = impl_->file.get();
   const auto format = h5::read_attr_string(f, "format");
   if (!format || *format != kSnapshotFormat)
-    throw InputError(fmt::format("{}: root attribute 'format' is '{}', expected '{}'; this is "
-                                 "not a silosense snapshot file (a surface file? use it where "
-                                 "surfaces are expected)",
-                                 path, format.value_or("missing"), kSnapshotFormat));
+    throw InputError(
+        fmt::format("{}: root attribute 'format' is '{}', expected '{}'; this is "
+                    "not a silosense snapshot file (a surface file? use it where "
+                    "surfaces are expected)",
+                    path, format.value_or("missing"), kSnapshotFormat));
   const auto version = h5::read_attr_int(f, "version");
   if (!version || *version < 1 || *version > kSnapshotVersion)
-    throw InputError(fmt::format("{}: snapshot format version {} is not supported (this build "
-                                 "reads up to {}); upgrade silosense",
-                                 path, version ? std::to_string(*version) : "missing",
-                                 kSnapshotVersion));
+    throw InputError(
+        fmt::format("{}: snapshot format version {} is not supported (this build "
+                    "reads up to {}); upgrade silosense",
+                    path, version ? std::to_string(*version) : "missing", kSnapshotVersion));
   impl_->info.format_version = static_cast<int>(*version);
   impl_->info.scenario_name = h5::read_attr_string(f, "scenario_name").value_or("");
   impl_->info.scenario_text = h5::read_attr_string(f, "scenario").value_or("");
@@ -141,8 +145,8 @@ Frame SnapshotReader::frame(std::size_t index) const {
   auto g = h5::open_group(frames.get(), m.name);
   const auto id_shape = h5::shape(g.get(), "id");
   if (id_shape.size() != 1)
-    throw InputError(fmt::format("{}: dataset 'id' is {} (expected N); the file is damaged",
-                                 where, shape_text(id_shape)));
+    throw InputError(fmt::format("{}: dataset 'id' is {} (expected N); the file is damaged", where,
+                                 shape_text(id_shape)));
   const hsize_t n = id_shape[0];
   const struct {
     const char* name;
@@ -153,10 +157,10 @@ Frame SnapshotReader::frame(std::size_t index) const {
     const bool ok = e.cols == 1 ? (s.size() == 1 && s[0] == n)
                                 : (s.size() == 2 && s[0] == n && s[1] == hsize_t(e.cols));
     if (!ok)
-      throw InputError(fmt::format("{}: dataset '{}' is {} (expected {}{}); the file is damaged "
-                                   "or was not written by silosense",
-                                   where, e.name, shape_text(s), n,
-                                   e.cols == 1 ? "" : fmt::format("x{}", e.cols)));
+      throw InputError(fmt::format(
+          "{}: dataset '{}' is {} (expected {}{}); the file is damaged "
+          "or was not written by silosense",
+          where, e.name, shape_text(s), n, e.cols == 1 ? "" : fmt::format("x{}", e.cols)));
   }
   Frame fr;
   fr.time_s = m.time_s;
@@ -170,17 +174,19 @@ Frame SnapshotReader::frame(std::size_t index) const {
   for (std::size_t i = 0; i < fr.size(); ++i) {
     const auto& p = fr.position[i];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      throw InputError(fmt::format("{}: particle {} (id {}) has a non-finite position; the run "
-                                   "diverged before this frame was written",
-                                   where, i, fr.id[i]));
+      throw InputError(
+          fmt::format("{}: particle {} (id {}) has a non-finite position; the run "
+                      "diverged before this frame was written",
+                      where, i, fr.id[i]));
     if (!(fr.radius[i] > 0.0) || !std::isfinite(fr.radius[i]))
-      throw InputError(fmt::format("{}: particle {} (id {}) has radius {}; radii must be "
-                                   "positive and finite",
-                                   where, i, fr.id[i], fr.radius[i]));
+      throw InputError(
+          fmt::format("{}: particle {} (id {}) has radius {}; radii must be "
+                      "positive and finite",
+                      where, i, fr.id[i], fr.radius[i]));
     for (const auto* v : {&fr.velocity[i], &fr.angular_velocity[i]})
       if (!std::isfinite((*v)[0]) || !std::isfinite((*v)[1]) || !std::isfinite((*v)[2]))
-        throw InputError(fmt::format("{}: particle {} (id {}) has a non-finite velocity", where,
-                                     i, fr.id[i]));
+        throw InputError(
+            fmt::format("{}: particle {} (id {}) has a non-finite velocity", where, i, fr.id[i]));
   }
   return fr;
 }
@@ -202,8 +208,8 @@ std::vector<HistorySample> SnapshotReader::history() const {
     return k < v.size() ? v[k] : typename std::decay_t<decltype(v)>::value_type{};
   };
   for (std::size_t k = 0; k < t.size(); ++k)
-    out.push_back({t[k], at(step, k), at(mass, k), at(inside, k), at(ke, k), at(mr, k),
-                   at(ov, k), at(contacts, k)});
+    out.push_back({t[k], at(step, k), at(mass, k), at(inside, k), at(ke, k), at(mr, k), at(ov, k),
+                   at(contacts, k)});
   return out;
 }
 

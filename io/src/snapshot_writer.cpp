@@ -14,8 +14,7 @@ namespace silosense::io {
 namespace {
 // History columns, in file order. Integer columns are stored as int64.
 struct HistoryColumns {
-  std::vector<double> time_s, mass_inside_kg, kinetic_energy_j, mechanical_ratio,
-      max_overlap_ratio;
+  std::vector<double> time_s, mass_inside_kg, kinetic_energy_j, mechanical_ratio, max_overlap_ratio;
   std::vector<std::int64_t> step, particles_inside, contacts;
   void clear() { *this = HistoryColumns{}; }
   std::size_t size() const { return time_s.size(); }
@@ -51,8 +50,8 @@ void write_materials(hid_t file, const std::vector<MaterialRecord>& materials) {
 
 void create_history(hid_t file) {
   auto g = h5::create_group(file, "history");
-  for (const char* name : {"time_s", "mass_inside_kg", "kinetic_energy_j", "mechanical_ratio",
-                           "max_overlap_ratio"})
+  for (const char* name :
+       {"time_s", "mass_inside_kg", "kinetic_energy_j", "mechanical_ratio", "max_overlap_ratio"})
     h5::create_series(g.get(), name, H5T_IEEE_F64LE);
   for (const char* name : {"step", "particles_inside", "contacts"})
     h5::create_series(g.get(), name, H5T_STD_I64LE);
@@ -91,15 +90,14 @@ SnapshotWriter::SnapshotWriter(const std::string& path, const RunInfo& info, Mod
   impl_->file = h5::Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
   if (!impl_->file.valid())
     throw RuntimeFailure(fmt::format(
-        "{}: cannot create the snapshot file; check that the folder exists and is writable",
-        path));
+        "{}: cannot create the snapshot file; check that the folder exists and is writable", path));
   const hid_t f = impl_->file.get();
   h5::write_attr(f, "format", std::string(kSnapshotFormat));
   h5::write_attr(f, "version", static_cast<std::int64_t>(kSnapshotVersion));
   h5::write_attr(f, "scenario_name", info.scenario_name);
   h5::write_attr(f, "scenario", info.scenario_text);
-  h5::write_attr(f, "tool_version", info.tool_version.empty() ? version_string()
-                                                               : info.tool_version);
+  h5::write_attr(f, "tool_version",
+                 info.tool_version.empty() ? version_string() : info.tool_version);
   if (info.silo) write_silo(f, *info.silo);
   write_materials(f, info.materials);
   create_history(f);
@@ -136,14 +134,11 @@ void SnapshotWriter::flush() {
     h5::append_series(g.get(), "time_s", H5T_NATIVE_DOUBLE, p.time_s.data(), n);
     h5::append_series(g.get(), "step", H5T_NATIVE_INT64, p.step.data(), n);
     h5::append_series(g.get(), "mass_inside_kg", H5T_NATIVE_DOUBLE, p.mass_inside_kg.data(), n);
-    h5::append_series(g.get(), "particles_inside", H5T_NATIVE_INT64, p.particles_inside.data(),
+    h5::append_series(g.get(), "particles_inside", H5T_NATIVE_INT64, p.particles_inside.data(), n);
+    h5::append_series(g.get(), "kinetic_energy_j", H5T_NATIVE_DOUBLE, p.kinetic_energy_j.data(), n);
+    h5::append_series(g.get(), "mechanical_ratio", H5T_NATIVE_DOUBLE, p.mechanical_ratio.data(), n);
+    h5::append_series(g.get(), "max_overlap_ratio", H5T_NATIVE_DOUBLE, p.max_overlap_ratio.data(),
                       n);
-    h5::append_series(g.get(), "kinetic_energy_j", H5T_NATIVE_DOUBLE, p.kinetic_energy_j.data(),
-                      n);
-    h5::append_series(g.get(), "mechanical_ratio", H5T_NATIVE_DOUBLE, p.mechanical_ratio.data(),
-                      n);
-    h5::append_series(g.get(), "max_overlap_ratio", H5T_NATIVE_DOUBLE,
-                      p.max_overlap_ratio.data(), n);
     h5::append_series(g.get(), "contacts", H5T_NATIVE_INT64, p.contacts.data(), n);
     impl_->history_written += n;
     p.clear();
@@ -196,7 +191,8 @@ void SnapshotWriter::truncate(std::size_t frames, std::size_t history) {
   auto g = h5::open_group(impl_->file.get(), "frames");
   for (std::size_t k = frames; k < x.size(); ++k)
     if (H5Ldelete(g.get(), x[k].name.c_str(), H5P_DEFAULT) < 0)
-      throw RuntimeFailure(fmt::format("{}: cannot drop frame {} to resume", impl_->path, x[k].name));
+      throw RuntimeFailure(
+          fmt::format("{}: cannot drop frame {} to resume", impl_->path, x[k].name));
   x.resize(frames);
   g.reset();
   auto hist = h5::open_group(impl_->file.get(), "history");

@@ -42,8 +42,7 @@ TomlDocument parse_toml_text(std::string text, const std::string& name) {
 
 TomlDocument parse_toml_file(const std::string& path) {
   std::ifstream is(path);
-  if (!is)
-    throw InputError(fmt::format("{}: cannot open the scenario file; check the path", path));
+  if (!is) throw InputError(fmt::format("{}: cannot open the scenario file; check the path", path));
   std::stringstream ss;
   ss << is.rdbuf();
   return parse_toml_text(ss.str(), path);
@@ -85,13 +84,20 @@ std::string join(const std::vector<std::string>& v) {
 }
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date/time";
   }
 }
 std::optional<double> as_number(const toml::node& n) {
@@ -176,8 +182,8 @@ std::optional<std::int64_t> TableReader::optional_integer(std::string_view key, 
     return std::nullopt;
   }
   if (*v < min || *v > max) {
-    problem(key, fmt::format("value {} is out of range; allowed: integers in [{}, {}]", *v, min,
-                             max));
+    problem(key,
+            fmt::format("value {} is out of range; allowed: integers in [{}, {}]", *v, min, max));
     return std::nullopt;
   }
   return v;
@@ -215,9 +221,9 @@ std::optional<std::string> TableReader::optional_choice(std::string_view key,
   }
   if (std::find(allowed.begin(), allowed.end(), *v) != allowed.end()) return *v;
   const auto near = closest_word(*v, allowed);
-  problem(key, fmt::format("unknown value \"{}\"{}; allowed: {}", *v,
-                           near ? fmt::format(" (did you mean \"{}\"?)", *near) : "",
-                           join(allowed)));
+  problem(key,
+          fmt::format("unknown value \"{}\"{}; allowed: {}", *v,
+                      near ? fmt::format(" (did you mean \"{}\"?)", *near) : "", join(allowed)));
   return std::nullopt;
 }
 
@@ -265,8 +271,8 @@ std::optional<std::vector<double>> TableReader::numbers(std::string_view key, Ra
       return std::nullopt;
     }
     if (!range.contains(*v)) {
-      problem(key, fmt::format("element {} = {:g} is out of range; allowed: {}", i, *v,
-                               range.text()));
+      problem(key,
+              fmt::format("element {} = {:g} is out of range; allowed: {}", i, *v, range.text()));
       return std::nullopt;
     }
     out.push_back(*v);
@@ -357,8 +363,8 @@ std::vector<std::pair<std::string, TableReader>> TableReader::named_tables(std::
     if (const auto* t = node.as_table())
       out.emplace_back(s, TableReader(*t, path_, outer->dotted(s), *problems_));
     else
-      outer->problem(s, fmt::format("expected a table [{}], found {}", outer->dotted(s),
-                                    type_name(node)));
+      outer->problem(
+          s, fmt::format("expected a table [{}], found {}", outer->dotted(s), type_name(node)));
   }
   return out;
 }
@@ -371,9 +377,8 @@ void TableReader::finish() {
     std::vector<std::string> valid = known_;
     std::sort(valid.begin(), valid.end());
     valid.erase(std::unique(valid.begin(), valid.end()), valid.end());
-    problems_->add(fmt::format("{}: unknown key '{}'{}; valid keys in [{}]: {}",
-                               where(key), dotted(key),
-                               near ? fmt::format(" (did you mean '{}'?)", *near) : "",
+    problems_->add(fmt::format("{}: unknown key '{}'{}; valid keys in [{}]: {}", where(key),
+                               dotted(key), near ? fmt::format(" (did you mean '{}'?)", *near) : "",
                                prefix_.empty() ? "top level" : prefix_, join(valid)));
   }
 }

@@ -14,11 +14,20 @@ std::string xml_escape(const std::string& in) {
   std::string out;
   for (char c : in) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -46,8 +55,8 @@ void write_xdmf(const std::string& xmf_path, const std::string& h5_path,
     out += fmt::format("<Grid Name=\"frame_{}\" GridType=\"Uniform\">\n", f.name);
     out += fmt::format("<Time Value=\"{:.9g}\"/>\n", f.time_s);
     out += fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
-    out += "<Geometry GeometryType=\"XYZ\">" +
-           data_item(h5, f.name, "position", n, 3, "Float", 8) + "</Geometry>\n";
+    out += "<Geometry GeometryType=\"XYZ\">" + data_item(h5, f.name, "position", n, 3, "Float", 8) +
+           "</Geometry>\n";
     const struct {
       const char* name;
       const char* type;
@@ -58,9 +67,10 @@ void write_xdmf(const std::string& xmf_path, const std::string& h5_path,
                  {"velocity", "Vector", 3, "Float"},
                  {"angular_velocity", "Vector", 3, "Float"}};
     for (const auto& a : attrs)
-      out += fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}"
-                         "</Attribute>\n",
-                         a.name, a.type, data_item(h5, f.name, a.name, n, a.cols, a.number, 8));
+      out += fmt::format(
+          "<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}"
+          "</Attribute>\n",
+          a.name, a.type, data_item(h5, f.name, a.name, n, a.cols, a.number, 8));
     out += "</Grid>\n";
   }
   out += "</Grid>\n</Domain>\n</Xdmf>\n";

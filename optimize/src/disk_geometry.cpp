@@ -109,7 +109,8 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct RoundingTolerantKernel : Kernel {
   struct Side_of_oriented_circle_2 {
     double tolerance;
-    CGAL::Oriented_side operator()(const Point_2& a, const Point_2& b, const Point_2& c, const Point_2& p) const {
+    CGAL::Oriented_side operator()(const Point_2& a, const Point_2& b, const Point_2& c,
+                                   const Point_2& p) const {
       // Positive when p is inside the circle through a, b, c (counter-clockwise).
       const double adx = a.x() - p.x(), ady = a.y() - p.y();
       const double bdx = b.x() - p.x(), bdy = b.y() - p.y();

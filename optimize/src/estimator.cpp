@@ -1,9 +1,10 @@
 #include "silosense/optimize/estimator.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 
 #include "disk_geometry.h"
@@ -26,9 +27,12 @@ struct NamedKind {
   EstimatorKind kind;
 };
 constexpr NamedKind kKinds[] = {
-    {"mean", EstimatorKind::kMeanHeight}, {"voronoi", EstimatorKind::kAreaWeighted},
-    {"tin", EstimatorKind::kTin},         {"cone", EstimatorKind::kConeFit},
-    {"learned", EstimatorKind::kLearnedLinear}, {"pod", EstimatorKind::kPod},
+    {"mean", EstimatorKind::kMeanHeight},
+    {"voronoi", EstimatorKind::kAreaWeighted},
+    {"tin", EstimatorKind::kTin},
+    {"cone", EstimatorKind::kConeFit},
+    {"learned", EstimatorKind::kLearnedLinear},
+    {"pod", EstimatorKind::kPod},
 };
 
 AffineEstimate mean_height(const Layout& layout) {
@@ -41,7 +45,8 @@ AffineEstimate area_weighted(const Layout& layout) {
   std::vector<Vec2> sites;
   for (const SensorPosition& s : layout.sensors) sites.push_back({s.x_m(), s.y_m()});
   const std::vector<double> areas = detail::voronoi_areas_in_disk(sites, layout.silo_radius_m);
-  return {0.0, Eigen::Map<const Eigen::VectorXd>(areas.data(), static_cast<Eigen::Index>(areas.size()))};
+  return {0.0,
+          Eigen::Map<const Eigen::VectorXd>(areas.data(), static_cast<Eigen::Index>(areas.size()))};
 }
 
 // Height of the fitted cone at radius r: h0 + s r, as a form in the readings.
@@ -54,7 +59,8 @@ AffineForm cone_height_at(const EstimatorOptions& options, const Layout& layout,
   AffineForm form;
   if (k >= 2 && spread > options.cone_min_radius_spread * layout.silo_radius_m) {
     // Least squares h_i = h0 + s r_i: s = cov(r, h) / var(r), h0 = mean h - s mean r.
-    const Eigen::VectorXd slope = (radii.array() - mean_r) / (static_cast<double>(k) * spread * spread);
+    const Eigen::VectorXd slope =
+        (radii.array() - mean_r) / (static_cast<double>(k) * spread * spread);
     form.w = Eigen::VectorXd::Constant(k, 1.0 / static_cast<double>(k)) + (r - mean_r) * slope;
     return form;
   }
@@ -163,14 +169,14 @@ AffineEstimate learned_linear(const EstimatorOptions& options, const Layout& lay
 AffineEstimate pod(const EstimatorOptions& options, const Layout& layout,
                    const TrainingReadings& training) {
   const PodBasis& basis = *training.pod;
-  const Eigen::Index m = std::min<Eigen::Index>(
-      {static_cast<Eigen::Index>(options.pod_modes), basis.modes(),
-       static_cast<Eigen::Index>(layout.size())});
+  const Eigen::Index m =
+      std::min<Eigen::Index>({static_cast<Eigen::Index>(options.pod_modes), basis.modes(),
+                              static_cast<Eigen::Index>(layout.size())});
   const Eigen::MatrixXd coeff = basis.coefficients().leftCols(m);
   const Eigen::RowVectorXd mean_h = training.heights_m.colwise().mean();
   const double mean_v = training.volumes_m3.mean();
   const Eigen::MatrixXd at_sensors = training.heights_m.transpose() * coeff;  // k x m
-  const Eigen::VectorXd integrals = coeff.transpose() * training.volumes_m3;   // m
+  const Eigen::VectorXd integrals = coeff.transpose() * training.volumes_m3;  // m
   // Mode amplitudes a = (P^T P + lambda I)^-1 P^T (h - mean): V = mean_v + integrals . a.
   Eigen::MatrixXd normal = at_sensors.transpose() * at_sensors;
   const double scale = m > 0 ? normal.trace() / static_cast<double>(m) : 0.0;
@@ -239,10 +245,14 @@ AffineEstimate prepare_estimator(const EstimatorOptions& options, const Layout& 
   if (layout.sensors.empty()) return {};
   const bool trained = training != nullptr && training->heights_m.rows() >= 2;
   switch (options.kind) {
-    case EstimatorKind::kMeanHeight: return mean_height(layout);
-    case EstimatorKind::kAreaWeighted: return area_weighted(layout);
-    case EstimatorKind::kTin: return tin(options, layout);
-    case EstimatorKind::kConeFit: return cone_fit(options, layout);
+    case EstimatorKind::kMeanHeight:
+      return mean_height(layout);
+    case EstimatorKind::kAreaWeighted:
+      return area_weighted(layout);
+    case EstimatorKind::kTin:
+      return tin(options, layout);
+    case EstimatorKind::kConeFit:
+      return cone_fit(options, layout);
     // Without training data the learned estimators fall back to the thesis' mean height.
     case EstimatorKind::kLearnedLinear:
       return trained ? learned_linear(options, layout, *training) : mean_height(layout);

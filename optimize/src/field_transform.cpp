@@ -1,7 +1,8 @@
 #include "silosense/optimize/field_transform.h"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 #include <numbers>
 
 namespace silosense::optimize {
@@ -42,7 +43,8 @@ io::HeightField rotated_about_axis(const io::HeightField& field, double angle_ra
       h = std::isfinite(v) ? v : field.at(i, j);
     }
   }
-  out.frame_name = fmt::format("{}@{:.0f}deg", field.frame_name, angle_rad * 180.0 / std::numbers::pi);
+  out.frame_name =
+      fmt::format("{}@{:.0f}deg", field.frame_name, angle_rad * 180.0 / std::numbers::pi);
   return out;
 }
 

@@ -1,8 +1,9 @@
 #include "silosense/optimize/heuristics.h"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 #include <random>
 
@@ -85,8 +86,8 @@ std::vector<Layout> random_layouts(double silo_radius_m, int k, int count, std::
 }
 
 const std::vector<std::string>& heuristic_names() {
-  static const std::vector<std::string> names{"1/6D", "1/6D-pair", "center", "thesis-3",
-                                              "thesis-18", "random:N"};
+  static const std::vector<std::string> names{"1/6D",     "1/6D-pair", "center",
+                                              "thesis-3", "thesis-18", "random:N"};
   return names;
 }
 

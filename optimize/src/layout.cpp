@@ -1,7 +1,8 @@
 #include "silosense/optimize/layout.h"
 
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 
 namespace silosense::optimize {
 
@@ -41,8 +42,10 @@ io::Problems MountConstraints::check(double silo_radius_m, const std::string& wh
   for (std::size_t i = 0; i < forbidden.size(); ++i) {
     const ForbiddenZone& z = forbidden[i];
     if (!(z.radius_m > 0.0) || !std::isfinite(z.x_m) || !std::isfinite(z.y_m)) {
-      p.add(fmt::format("{}: forbidden zone {} (x = {}, y = {}, radius = {}) needs finite centre "
-                        "and radius > 0", where, i, z.x_m, z.y_m, z.radius_m));
+      p.add(
+          fmt::format("{}: forbidden zone {} (x = {}, y = {}, radius = {}) needs finite centre "
+                      "and radius > 0",
+                      where, i, z.x_m, z.y_m, z.radius_m));
     }
   }
   return p;

@@ -15,17 +15,19 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 using Json = nlohmann::ordered_json;
 
 Json stats_json(const ErrorStats& s) {
-  return {{"count", s.count},   {"mean_abs", s.mean_abs}, {"rms", s.rms},         {"max_abs", s.max_abs},
-          {"p95", s.p95},       {"bias", s.bias},         {"scatter", s.scatter}};
+  return {{"count", s.count},     {"mean_abs", s.mean_abs}, {"rms", s.rms},
+          {"max_abs", s.max_abs}, {"p95", s.p95},           {"bias", s.bias},
+          {"scatter", s.scatter}};
 }
 
 // The document is an object whose "format" is ours; anything else is some other file.
 void check_format(const nlohmann::json& doc, const std::string& where) {
   const auto format = doc.is_object() ? doc.find("format") : doc.end();
-  if (doc.is_object() && format != doc.end() && format->is_string() && *format == kLayoutFormat) return;
-  const std::string found = !doc.is_object()               ? "the document is not a JSON object"
-                            : format == doc.end()          ? "the document has no key 'format'"
-                                                           : "found " + format->dump();
+  if (doc.is_object() && format != doc.end() && format->is_string() && *format == kLayoutFormat)
+    return;
+  const std::string found = !doc.is_object()      ? "the document is not a JSON object"
+                            : format == doc.end() ? "the document has no key 'format'"
+                                                  : "found " + format->dump();
   throw io::InputError(fmt::format("{}: not a layout file (key 'format' must be \"{}\"; {})", where,
                                    kLayoutFormat, found));
 }
@@ -37,7 +39,8 @@ Json evaluation_json(const Evaluation& ev, bool per_snapshot) {
            {"relative_to_current", stats_json(ev.current)},
            {"relative_to_capacity", stats_json(ev.capacity)}};
   Json weights = Json::array();
-  for (Eigen::Index i = 0; i < ev.estimator.weights_m2.size(); ++i) weights.push_back(ev.estimator.weights_m2(i));
+  for (Eigen::Index i = 0; i < ev.estimator.weights_m2.size(); ++i)
+    weights.push_back(ev.estimator.weights_m2(i));
   out["estimator"] = {{"offset_m3", ev.estimator.offset_m3}, {"weights_m2", std::move(weights)}};
   if (per_snapshot) {
     Json rows = Json::array();
@@ -79,7 +82,8 @@ Json layout_report_json(const LayoutReport& r, bool per_snapshot) {
   return out;
 }
 
-Json layouts_json(const LayoutFileHeader& h, const std::vector<LayoutReport>& layouts, bool per_snapshot) {
+Json layouts_json(const LayoutFileHeader& h, const std::vector<LayoutReport>& layouts,
+                  bool per_snapshot) {
   Json list = Json::array();
   for (const LayoutReport& r : layouts) list.push_back(layout_report_json(r, per_snapshot));
   return {{"format", kLayoutFormat},
@@ -105,8 +109,10 @@ std::vector<Layout> parse_layouts_json(const std::string& text, const std::strin
   check_format(doc, where);
   const io::JsonNode root(doc, where);
   if (const double version = root.number_at("version"); version > kLayoutFormatVersion) {
-    throw io::InputError(fmt::format("{}: layout file version {} is newer than this silosense reads "
-                                     "({})", where, version, kLayoutFormatVersion));
+    throw io::InputError(
+        fmt::format("{}: layout file version {} is newer than this silosense reads "
+                    "({})",
+                    where, version, kLayoutFormatVersion));
   }
   const io::JsonNode list = root.at("layouts", "a non-empty array");
   if (list.size() == 0) list.fail("is empty; expected at least one layout");

@@ -1,8 +1,9 @@
 #include "silosense/optimize/objective.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 #include <numeric>
 
@@ -50,10 +51,14 @@ Aggregate parse_aggregate(const std::string& name) {
 
 double ErrorStats::value(Aggregate a) const {
   switch (a) {
-    case Aggregate::kMeanAbs: return mean_abs;
-    case Aggregate::kRms: return rms;
-    case Aggregate::kMaxAbs: return max_abs;
-    case Aggregate::kP95: return p95;
+    case Aggregate::kMeanAbs:
+      return mean_abs;
+    case Aggregate::kRms:
+      return rms;
+    case Aggregate::kMaxAbs:
+      return max_abs;
+    case Aggregate::kP95:
+      return p95;
   }
   return max_abs;
 }
@@ -110,7 +115,8 @@ io::Problems check_fields(std::span<const io::HeightField> fields, double radius
   io::Problems p;
   if (fields.empty()) p.add(fmt::format("{} is empty: give at least one surface", what));
   for (const io::HeightField& f : fields) {
-    const std::string name = fmt::format("{} snapshot '{}/{}'", what, f.scenario_name, f.frame_name);
+    const std::string name =
+        fmt::format("{} snapshot '{}/{}'", what, f.scenario_name, f.frame_name);
     if (f.nx < 2 || f.ny < 2 || f.height_m.size() != f.nx * f.ny || !(f.spacing_m > 0.0)) {
       p.add(fmt::format("{}: grid {}x{} with {} heights at spacing {} m is not a usable grid", name,
                         f.nx, f.ny, f.height_m.size(), f.spacing_m));
@@ -120,8 +126,10 @@ io::Problems check_fields(std::span<const io::HeightField> fields, double radius
                         f.reference_volume_m3));
     }
     if (std::abs(f.silo_radius_m - radius_m) > 1e-9 * std::max(1.0, radius_m)) {
-      p.add(fmt::format("{}: silo radius {} m differs from {} m of the first snapshot; one "
-                        "objective covers one silo size", name, f.silo_radius_m, radius_m));
+      p.add(
+          fmt::format("{}: silo radius {} m differs from {} m of the first snapshot; one "
+                      "objective covers one silo size",
+                      name, f.silo_radius_m, radius_m));
     }
   }
   return p;
@@ -142,8 +150,8 @@ Objective::Objective(std::vector<io::HeightField> training, HeightSampler sample
   }
   if (!sampler_) p.add("objective: no height sampler (sensor model) given");
   p.throw_if_any();
-  const double height = options_.capacity_height_m > 0.0 ? options_.capacity_height_m
-                                                          : max_bed_height(training_);
+  const double height =
+      options_.capacity_height_m > 0.0 ? options_.capacity_height_m : max_bed_height(training_);
   capacity_m3_ = std::numbers::pi * radius_m_ * radius_m_ * height;
   volumes_m3_.resize(static_cast<Eigen::Index>(training_.size()));
   for (std::size_t i = 0; i < training_.size(); ++i) {
@@ -165,7 +173,8 @@ Eigen::MatrixXd Objective::read_all(const Layout& layout,
   // Opt-in: one evaluation is tens of microseconds, and a thread team per evaluation on a busy
   // machine costs more than it saves (measured 30x slower under a load of 9 on 2 cores).
   const int threads = std::max(1, options_.threads);
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= kParallelSnapshots)
+#pragma omp parallel for schedule(static) \
+    num_threads(threads) if (threads > 1 && n >= kParallelSnapshots)
   for (Eigen::Index f = 0; f < n; ++f) {
     for (Eigen::Index s = 0; s < k; ++s) {
       const SensorPosition& p = layout.sensors[static_cast<std::size_t>(s)];
@@ -188,8 +197,7 @@ Evaluation Objective::judge(const AffineEstimate& est, const Eigen::MatrixXd& he
                             std::span<const double> weights) const {
   Evaluation ev;
   ev.estimator = est;
-  const Eigen::VectorXd estimates =
-      (heights * est.weights_m2).array() + est.offset_m3;
+  const Eigen::VectorXd estimates = (heights * est.weights_m2).array() + est.offset_m3;
   std::vector<double> e_current, e_capacity, w_current;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     SnapshotError s;
@@ -198,8 +206,8 @@ Evaluation Objective::judge(const AffineEstimate& est, const Eigen::MatrixXd& he
     const double diff = s.estimate_m3 - s.reference_m3;
     const bool has_current = s.reference_m3 > kMinCurrentFractionOfCapacity * capacity_m3_;
     // A non-finite estimate (a sensor read NaN) must never look good to the search.
-    s.relative_to_current = std::isfinite(diff) ? (has_current ? diff / s.reference_m3 : 0.0)
-                                                : INFINITY;
+    s.relative_to_current =
+        std::isfinite(diff) ? (has_current ? diff / s.reference_m3 : 0.0) : INFINITY;
     s.relative_to_capacity = std::isfinite(diff) ? diff / capacity_m3_ : INFINITY;
     const double w = weights.empty() ? 1.0 : weights[i];
     e_current.push_back(s.relative_to_current);
@@ -242,15 +250,20 @@ double Objective::value(const Layout& layout) const {
     double w = options_.weights.empty() ? 1.0 : options_.weights[i];
     if (current && !has_current) w = 0.0;
     if (!(w > 0.0)) continue;
-    const double e = !std::isfinite(diff) ? INFINITY : current ? diff / reference : diff / capacity_m3_;
+    const double e = !std::isfinite(diff) ? INFINITY
+                     : current            ? diff / reference
+                                          : diff / capacity_m3_;
     total += w, sum_abs += w * std::abs(e), sum_sq += w * e * e;
     max_abs = std::max(max_abs, std::abs(e));
   }
   if (total <= 0.0) return 0.0;
   switch (options_.aggregate) {
-    case Aggregate::kMeanAbs: return sum_abs / total;
-    case Aggregate::kRms: return std::sqrt(sum_sq / total);
-    default: return max_abs;
+    case Aggregate::kMeanAbs:
+      return sum_abs / total;
+    case Aggregate::kRms:
+      return std::sqrt(sum_sq / total);
+    default:
+      return max_abs;
   }
 }
 

@@ -1,8 +1,9 @@
 #include "silosense/optimize/pod_basis.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "silosense/io/errors.h"
 
@@ -18,7 +19,8 @@ PodBasis PodBasis::build(std::span<const io::HeightField> fields, int max_modes)
     if (f.nx != first.nx || f.ny != first.ny || f.spacing_m != first.spacing_m ||
         f.origin_x_m != first.origin_x_m || f.origin_y_m != first.origin_y_m) {
       problems.add(fmt::format(
-          "pod estimator: snapshot '{}/{}' has a {}x{} grid at spacing {} m, the first has {}x{} at "
+          "pod estimator: snapshot '{}/{}' has a {}x{} grid at spacing {} m, the first has {}x{} "
+          "at "
           "{} m; surface modes need one grid (recompute the surfaces with one --spacing)",
           f.scenario_name, f.frame_name, f.nx, f.ny, f.spacing_m, first.nx, first.ny,
           first.spacing_m));
@@ -37,7 +39,8 @@ PodBasis PodBasis::build(std::span<const io::HeightField> fields, int max_modes)
   Eigen::MatrixXd h(static_cast<Eigen::Index>(valid.size()), n);
   for (Eigen::Index s = 0; s < n; ++s) {
     const auto& hs = fields[static_cast<std::size_t>(s)].height_m;
-    for (std::size_t v = 0; v < valid.size(); ++v) h(static_cast<Eigen::Index>(v), s) = hs[valid[v]];
+    for (std::size_t v = 0; v < valid.size(); ++v)
+      h(static_cast<Eigen::Index>(v), s) = hs[valid[v]];
   }
   const Eigen::VectorXd mean = h.rowwise().mean();
   h.colwise() -= mean;

@@ -18,7 +18,8 @@ RandomStudy random_layout_study(const Objective& objective, int sensors, int dra
                                 std::span<const io::HeightField> test) {
   RandomStudy study;
   study.sensors = sensors;
-  for (const Layout& l : random_layouts(objective.silo_radius_m(), sensors, draws, seed, constraints)) {
+  for (const Layout& l :
+       random_layouts(objective.silo_radius_m(), sensors, draws, seed, constraints)) {
     study.values.push_back(test.empty() ? objective.evaluate(l).value
                                         : objective.evaluate_on(l, test).value);
   }

@@ -1,8 +1,9 @@
 #include "silosense/optimize/run_settings.h"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 #include <sstream>
 
@@ -64,7 +65,8 @@ io::Problems RunSettings::check() const {
     p.add(fmt::format("--tin-wall '{}': expected nearest or cone", tin_wall));
   }
   if (!(silo_height_m >= 0.0)) p.add(fmt::format("--silo-height {} must be >= 0", silo_height_m));
-  if (gate_angle_count < 0) p.add(fmt::format("--gate-angle-count {} must be >= 0", gate_angle_count));
+  if (gate_angle_count < 0)
+    p.add(fmt::format("--gate-angle-count {} must be >= 0", gate_angle_count));
   if (gate_angle_count > 0 && !gate_angles_deg.empty()) {
     p.add("--gate-angles and --gate-angle-count both given: use one");
   }
@@ -94,7 +96,8 @@ ObjectiveOptions RunSettings::objective_options(double capacity_height_m) const 
   o.estimator.repose_angle_deg = repose_angle_deg;
   o.estimator.ridge_lambda = ridge_lambda;
   o.estimator.pod_modes = pod_modes;
-  o.estimator.tin_wall = tin_wall == "cone" ? TinWallModel::kConeExtrapolation : TinWallModel::kNearestReading;
+  o.estimator.tin_wall =
+      tin_wall == "cone" ? TinWallModel::kConeExtrapolation : TinWallModel::kNearestReading;
   return o;
 }
 
@@ -103,26 +106,30 @@ PreparedRun prepare_run(const RunSettings& s) {
   ScenarioSetOptions load;
   load.frame_stride = s.frame_stride;
   load.gate_angles_deg = s.gate_angles_deg;
-  for (int i = 0; i < s.gate_angle_count; ++i) load.gate_angles_deg.push_back(360.0 * i / s.gate_angle_count);
+  for (int i = 0; i < s.gate_angle_count; ++i)
+    load.gate_angles_deg.push_back(360.0 * i / s.gate_angle_count);
   PreparedRun run;
   run.train = load_scenario_set(s.train_files, load);
   if (!s.test_files.empty()) run.test = load_scenario_set(s.test_files, load);
   io::Problems p;
   if (run.train.fields.empty()) p.add("the training files hold no frames");
   if (!s.test_files.empty()) {
-    if (run.test.fields.empty()) p.add("the --test files hold no frames");
-    else if (!run.train.fields.empty() &&
-             std::abs(run.test.fields[0].silo_radius_m - run.train.fields[0].silo_radius_m) > 1e-9) {
-      p.add(fmt::format("--test runs have silo radius {} m, the training runs {} m; train and test "
-                        "must be one silo size", run.test.fields[0].silo_radius_m,
-                        run.train.fields[0].silo_radius_m));
+    if (run.test.fields.empty())
+      p.add("the --test files hold no frames");
+    else if (!run.train.fields.empty() && std::abs(run.test.fields[0].silo_radius_m -
+                                                   run.train.fields[0].silo_radius_m) > 1e-9) {
+      p.add(
+          fmt::format("--test runs have silo radius {} m, the training runs {} m; train and test "
+                      "must be one silo size",
+                      run.test.fields[0].silo_radius_m, run.train.fields[0].silo_radius_m));
     }
   }
   p.throw_if_any();
   const double height = s.silo_height_m > 0.0 ? s.silo_height_m : run.train.silo_height_m;
   if (s.sensor == "radar" && s.mount_height_m <= 0.0 && height <= 0.0) {
-    throw io::InputError("--sensor radar needs its mount height: surface files do not carry the "
-                         "silo height, give --mount-height or --silo-height");
+    throw io::InputError(
+        "--sensor radar needs its mount height: surface files do not carry the "
+        "silo height, give --mount-height or --silo-height");
   }
   surface::SensorSpec model;
   model.type = surface::parse_sensor_type(s.sensor);
@@ -131,8 +138,8 @@ PreparedRun prepare_run(const RunSettings& s) {
   model.mount_height_m = s.mount_height_m > 0.0 ? s.mount_height_m : height;
   model.noise = {s.noise_sigma_m, s.noise_bias_m, s.seed};
   // The objective keeps the training surfaces; run.train keeps their sources and silo height.
-  run.objective = std::make_unique<Objective>(std::move(run.train.fields), make_sensor_sampler(model),
-                                              s.objective_options(height));
+  run.objective = std::make_unique<Objective>(
+      std::move(run.train.fields), make_sensor_sampler(model), s.objective_options(height));
   return run;
 }
 

@@ -1,8 +1,9 @@
 #include "silosense/optimize/scenario_set.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <numbers>
 
 #include "silosense/io/errors.h"
@@ -25,8 +26,10 @@ ScenarioSet load_scenario_set(const std::vector<std::string>& paths,
   auto same_silo = [&](const std::string& path, double r) {
     if (radius == 0.0) radius = r;
     if (std::abs(r - radius) <= 1e-9 * radius) return true;
-    problems.add(fmt::format("{}: silo radius {} m differs from {} m of {}; one objective covers one "
-                             "silo size", path, r, radius, paths.front()));
+    problems.add(
+        fmt::format("{}: silo radius {} m differs from {} m of {}; one objective covers one "
+                    "silo size",
+                    path, r, radius, paths.front()));
     return false;
   };
   for (const std::string& path : paths) {
@@ -35,12 +38,14 @@ ScenarioSet load_scenario_set(const std::vector<std::string>& paths,
     if (surface::is_surface_file(path)) {
       std::vector<io::HeightField> all = surface::read_surface_file(path);
       if (!all.empty() && !same_silo(path, all.front().silo_radius_m)) continue;
-      for (std::size_t f = first; f < all.size(); f += options.frame_stride) run.push_back(std::move(all[f]));
+      for (std::size_t f = first; f < all.size(); f += options.frame_stride)
+        run.push_back(std::move(all[f]));
     } else {
       const io::SnapshotReader reader(path);
       const io::RunInfo& info = reader.info();
       if (!info.silo) {
-        problems.add(fmt::format("{}: the run has no /silo geometry; surfaces need the wall radius", path));
+        problems.add(
+            fmt::format("{}: the run has no /silo geometry; surfaces need the wall radius", path));
         continue;
       }
       if (!same_silo(path, info.silo->radius_m)) continue;

@@ -25,7 +25,8 @@ HeightSampler make_sensor_sampler(const surface::SensorSpec& model) {
     if (spec.noise.sigma_m > 0.0) {
       const auto qx = static_cast<std::int64_t>(std::llround(x_m * 1e4));
       const auto qy = static_cast<std::int64_t>(std::llround(y_m * 1e4));
-      spec.noise.seed = model.noise.seed ^ stable_hash(std::to_string(qx) + "," + std::to_string(qy));
+      spec.noise.seed =
+          model.noise.seed ^ stable_hash(std::to_string(qx) + "," + std::to_string(qy));
     }
     const std::uint64_t draw = stable_hash(field.scenario_name + "/" + field.frame_name);
     const surface::Reading r = surface::read_sensor(spec, field, draw);

@@ -30,7 +30,8 @@ BeverlooEstimate beverloo_estimate(const std::vector<io::Gate>& gates, double bu
       est.arching = est.arching || !(free > 0.0);
       continue;
     }
-    est.rate_kg_s += constants.c * bulk_density_kg_m3 * std::sqrt(kGravity_m_s2) * std::pow(free, 2.5);
+    est.rate_kg_s +=
+        constants.c * bulk_density_kg_m3 * std::sqrt(kGravity_m_s2) * std::pow(free, 2.5);
   }
   return est;
 }
@@ -55,7 +56,8 @@ double mass_at(std::span<const io::HistorySample> history, double time_s) {
   return history.back().mass_inside_kg;
 }
 
-std::optional<MeasuredRate> measured_rate(std::span<const io::HistorySample> history, double open_time_s) {
+std::optional<MeasuredRate> measured_rate(std::span<const io::HistorySample> history,
+                                          double open_time_s) {
   if (history.size() < 3) return std::nullopt;
   const double m0 = mass_at(history, open_time_s);
   const double m_end = history.back().mass_inside_kg;

@@ -90,20 +90,24 @@ window.addEventListener('load', function () {
 }  // namespace
 
 std::string base64_encode(const std::string& bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 | static_cast<unsigned char>(bytes[i + 1]) << 8 |
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 |
+                       static_cast<unsigned char>(bytes[i + 1]) << 8 |
                        static_cast<unsigned char>(bytes[i + 2]);
-    out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63], kAlphabet[(v >> 6) & 63], kAlphabet[v & 63]};
+    out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63], kAlphabet[(v >> 6) & 63],
+            kAlphabet[v & 63]};
   }
   if (i + 1 == bytes.size()) {
     const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
     out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63], '=', '='};
   } else if (i + 2 == bytes.size()) {
-    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 | static_cast<unsigned char>(bytes[i + 1]) << 8;
+    const unsigned v =
+        static_cast<unsigned char>(bytes[i]) << 16 | static_cast<unsigned char>(bytes[i + 1]) << 8;
     out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63], kAlphabet[(v >> 6) & 63], '='};
   }
   return out;
@@ -112,22 +116,34 @@ std::string base64_encode(const std::string& bytes) {
 void Document::heading(int level, const std::string& text, const std::string& anchor) {
   blocks_.push_back({Block::Kind::kHeading, level, text, anchor, {}, {}, {}, {}, 0});
 }
-void Document::paragraph(const std::string& text) { blocks_.push_back({Block::Kind::kParagraph, 0, text, {}, {}, {}, {}, {}, 0}); }
+void Document::paragraph(const std::string& text) {
+  blocks_.push_back({Block::Kind::kParagraph, 0, text, {}, {}, {}, {}, {}, 0});
+}
 void Document::bullets(const std::vector<std::string>& items) {
   blocks_.push_back({Block::Kind::kBullets, 0, {}, {}, items, {}, {}, {}, 0});
 }
 void Document::callout(const std::string& headline, const std::vector<std::string>& items) {
   blocks_.push_back({Block::Kind::kCallout, 0, headline, {}, items, {}, {}, {}, 0});
 }
-void Document::code(const std::string& text) { blocks_.push_back({Block::Kind::kCode, 0, text, {}, {}, {}, {}, {}, 0}); }
+void Document::code(const std::string& text) {
+  blocks_.push_back({Block::Kind::kCode, 0, text, {}, {}, {}, {}, {}, 0});
+}
 
 void Document::figure(const Figure& figure, const std::string& png_path) {
   std::ifstream in(png_path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
-  if (!in || ss.str().empty()) throw io::RuntimeFailure(fmt::format("report: cannot read the figure {}", png_path));
-  blocks_.push_back({Block::Kind::kFigure, 0, figure.caption, "fig-" + figure.id, {}, base64_encode(ss.str()),
-                     figure.id + ".png", {}, ++figures_});
+  if (!in || ss.str().empty())
+    throw io::RuntimeFailure(fmt::format("report: cannot read the figure {}", png_path));
+  blocks_.push_back({Block::Kind::kFigure,
+                     0,
+                     figure.caption,
+                     "fig-" + figure.id,
+                     {},
+                     base64_encode(ss.str()),
+                     figure.id + ".png",
+                     {},
+                     ++figures_});
 }
 
 void Document::table(const Table& table) {
@@ -141,10 +157,14 @@ std::string Document::html(const std::string& title, const std::string& subtitle
   for (const Block& b : blocks_) {
     switch (b.kind) {
       case Block::Kind::kHeading:
-        if (b.level == 2) nav += fmt::format("<a href=\"#{}\">{}</a>", b.anchor, html_escape(b.text));
-        body += fmt::format("<h{0} id=\"{1}\">{2}</h{0}>\n", b.level, b.anchor, inline_html(b.text));
+        if (b.level == 2)
+          nav += fmt::format("<a href=\"#{}\">{}</a>", b.anchor, html_escape(b.text));
+        body +=
+            fmt::format("<h{0} id=\"{1}\">{2}</h{0}>\n", b.level, b.anchor, inline_html(b.text));
         break;
-      case Block::Kind::kParagraph: body += "<p>" + inline_html(b.text) + "</p>\n"; break;
+      case Block::Kind::kParagraph:
+        body += "<p>" + inline_html(b.text) + "</p>\n";
+        break;
       case Block::Kind::kBullets:
         body += "<ul>";
         for (const auto& i : b.items) body += "<li>" + inline_html(i) + "</li>";
@@ -155,11 +175,14 @@ std::string Document::html(const std::string& title, const std::string& subtitle
         for (const auto& i : b.items) body += "<li>" + inline_html(i) + "</li>";
         body += "</ul></div>\n";
         break;
-      case Block::Kind::kCode: body += "<pre>" + html_escape(b.text) + "</pre>\n"; break;
+      case Block::Kind::kCode:
+        body += "<pre>" + html_escape(b.text) + "</pre>\n";
+        break;
       case Block::Kind::kFigure:
-        body += fmt::format("<figure id=\"{}\"><img src=\"data:image/png;base64,{}\" alt=\"Figure {}\">"
-                            "<figcaption><b>Figure {}.</b> {}</figcaption></figure>\n",
-                            b.anchor, b.png_base64, b.number, b.number, inline_html(b.text));
+        body += fmt::format(
+            "<figure id=\"{}\"><img src=\"data:image/png;base64,{}\" alt=\"Figure {}\">"
+            "<figcaption><b>Figure {}.</b> {}</figcaption></figure>\n",
+            b.anchor, b.png_base64, b.number, b.number, inline_html(b.text));
         break;
       case Block::Kind::kTable:
         body += b.table.to_html();
@@ -168,10 +191,13 @@ std::string Document::html(const std::string& title, const std::string& subtitle
   }
   return fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>{0}</title>\n"
-      "<style>{1}</style>\n</head>\n<body>\n<header><h1>{0}</h1><p>{2}</p></header>\n<nav>{3}</nav>\n"
+      "<meta name=\"viewport\" content=\"width=device-width, "
+      "initial-scale=1\">\n<title>{0}</title>\n"
+      "<style>{1}</style>\n</head>\n<body>\n<header><h1>{0}</h1><p>{2}</p></header>\n<nav>{3}</"
+      "nav>\n"
       "<main>\n<div class=\"warn\" id=\"image-warning\"></div>\n{4}</main>\n"
-      "<footer>Generated by silosense report. Every number on this page is computed from the input files; "
+      "<footer>Generated by silosense report. Every number on this page is computed from the input "
+      "files; "
       "tables as CSV and JSON in tables/, figures with their gnuplot scripts in plots/.</footer>\n"
       "<script>{5}</script>\n</body>\n</html>\n",
       html_escape(title), kCss, html_escape(subtitle), nav, body, kScript);
@@ -181,8 +207,12 @@ std::string Document::markdown(const std::string& title, const std::string& subt
   std::string out = fmt::format("# {}\n\n_{}_\n\n", title, subtitle);
   for (const Block& b : blocks_) {
     switch (b.kind) {
-      case Block::Kind::kHeading: out += std::string(static_cast<std::size_t>(b.level), '#') + " " + b.text + "\n\n"; break;
-      case Block::Kind::kParagraph: out += b.text + "\n\n"; break;
+      case Block::Kind::kHeading:
+        out += std::string(static_cast<std::size_t>(b.level), '#') + " " + b.text + "\n\n";
+        break;
+      case Block::Kind::kParagraph:
+        out += b.text + "\n\n";
+        break;
       case Block::Kind::kBullets:
         for (const auto& i : b.items) out += "- " + i + "\n";
         out += "\n";
@@ -192,13 +222,16 @@ std::string Document::markdown(const std::string& title, const std::string& subt
         for (const auto& i : b.items) out += "> - " + i + "\n";
         out += "\n";
         break;
-      case Block::Kind::kCode: out += "```\n" + b.text + "\n```\n\n"; break;
+      case Block::Kind::kCode:
+        out += "```\n" + b.text + "\n```\n\n";
+        break;
       case Block::Kind::kFigure:
-        out += fmt::format("![Figure {}](plots/{})\n\n**Figure {}.** {}\n\n", b.number, b.png_name, b.number, b.text);
+        out += fmt::format("![Figure {}](plots/{})\n\n**Figure {}.** {}\n\n", b.number, b.png_name,
+                           b.number, b.text);
         break;
       case Block::Kind::kTable:
-        out += fmt::format("**{}** {}\n\n{}\n(CSV: `tables/{}.csv`)\n\n", b.table.title, b.table.caption,
-                           b.table.to_markdown(), b.table.id);
+        out += fmt::format("**{}** {}\n\n{}\n(CSV: `tables/{}.csv`)\n\n", b.table.title,
+                           b.table.caption, b.table.to_markdown(), b.table.id);
         break;
     }
   }

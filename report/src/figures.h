@@ -4,17 +4,20 @@
 #include <optional>
 #include <vector>
 
-#include "silosense/report/gnuplot.h"
 #include "report_data.h"
+#include "silosense/report/gnuplot.h"
 
 namespace silosense::report {
 
 // Mass inside vs time with the Beverloo line; nullopt for a surface file (no history).
-std::optional<Figure> discharge_figure(const ReportData& d, const ScenarioData& s, std::size_t index);
+std::optional<Figure> discharge_figure(const ReportData& d, const ScenarioData& s,
+                                       std::size_t index);
 // Top-view height maps of up to `max_maps` snapshots with the wall, the gate and the layouts.
-Figure height_map_figure(const ReportData& d, const ScenarioData& s, std::size_t index, int max_maps);
+Figure height_map_figure(const ReportData& d, const ScenarioData& s, std::size_t index,
+                         int max_maps);
 // Bed height along the diameter through the gate, one curve per snapshot.
-Figure section_figure(const ReportData& d, const ScenarioData& s, std::size_t index, int max_curves);
+Figure section_figure(const ReportData& d, const ScenarioData& s, std::size_t index,
+                      int max_curves);
 // Reference volume and each table layout's estimate over time.
 Figure volume_figure(const ReportData& d, const ScenarioData& s, std::size_t index);
 // The objective's error against the number of sensors: optimal, rules of thumb, random spread.

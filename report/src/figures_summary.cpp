@@ -14,29 +14,44 @@ Figure sensor_count_figure(const ReportData& d) {
   f.id = "sensor_count";
   f.height_px = 580;
   std::string optimal, rules, random;
-  for (const LayoutResult* o : d.optimal()) optimal += fmt::format("{} {:.6f}\n", o->layout.size(), 100 * o->eval.value);
+  for (const LayoutResult* o : d.optimal())
+    optimal += fmt::format("{} {:.6f}\n", o->layout.size(), 100 * o->eval.value);
   for (const auto& l : d.layouts) {
     if (l.group == "optimal" || l.layout.name.rfind("random", 0) == 0) continue;
     rules += fmt::format("{} {:.6f} \"{}\"\n", l.layout.size(), 100 * l.eval.value, l.label);
   }
   for (const auto& r : d.random) {
-    random += fmt::format("{} {:.6f} {:.6f} {:.6f}\n", r.sensors, 100 * r.median, 100 * r.p5, 100 * r.p95);
+    random += fmt::format("{} {:.6f} {:.6f} {:.6f}\n", r.sensors, 100 * r.median, 100 * r.p5,
+                          100 * r.p95);
   }
-  f.data.emplace_back("sensor_count.dat", (optimal.empty() ? "NaN NaN\n" : optimal) + "\n\n" + rules + "\n\n" +
+  f.data.emplace_back("sensor_count.dat", (optimal.empty() ? "NaN NaN\n" : optimal) + "\n\n" +
+                                              rules + "\n\n" +
                                               (random.empty() ? "NaN NaN NaN NaN\n" : random));
   std::string plot = "plot ";
-  if (!optimal.empty()) plot += "'sensor_count.dat' index 0 using 1:2 with linespoints lt 3 lw 2.5 ps 1.8 title 'optimal layouts (layouts.json)', ";
-  if (!random.empty()) plot += "'sensor_count.dat' index 2 using 1:2:3:4 with yerrorbars lt 4 lw 1.5 ps 1.3 title 'random layouts: median, P5-P95', ";
-  plot += "'sensor_count.dat' index 1 using 1:2 with points lt 2 ps 1.6 title 'rules of thumb and thesis layouts', "
-          "'' index 1 using 1:2:3 with labels left offset 1.2,0.4 font ',9' tc rgb '#555555' notitle\n";
+  if (!optimal.empty())
+    plot +=
+        "'sensor_count.dat' index 0 using 1:2 with linespoints lt 3 lw 2.5 ps 1.8 title 'optimal "
+        "layouts (layouts.json)', ";
+  if (!random.empty())
+    plot +=
+        "'sensor_count.dat' index 2 using 1:2:3:4 with yerrorbars lt 4 lw 1.5 ps 1.3 title 'random "
+        "layouts: median, P5-P95', ";
+  plot +=
+      "'sensor_count.dat' index 1 using 1:2 with points lt 2 ps 1.6 title 'rules of thumb and "
+      "thesis layouts', "
+      "'' index 1 using 1:2:3 with labels left offset 1.2,0.4 font ',9' tc rgb '#555555' notitle\n";
   f.script = fmt::format(
-      "set logscale x 2\nset xrange [0.8:30]\nset xtics (1, 2, 3, 4, 6, 8, 12, 18)\nset yrange [0:*]\n"
+      "set logscale x 2\nset xrange [0.8:30]\nset xtics (1, 2, 3, 4, 6, 8, 12, 18)\nset yrange "
+      "[0:*]\n"
       "set xlabel 'Number of sensors k'\nset ylabel '{} of the volume [%]'\nset key top right\n{}",
       aggregate_short(d.aggregate), plot);
   f.caption = fmt::format(
-      "Inventory error against the number of sensors: the {} of the relative volume error [%] over all {} "
-      "snapshots ({} estimator), for the optimal layouts, the rules of thumb and the thesis' patterns, and the "
-      "median and 5-95 % range of {} random layouts per sensor count. Sensor count on a logarithmic axis.",
+      "Inventory error against the number of sensors: the {} of the relative volume error [%] over "
+      "all {} "
+      "snapshots ({} estimator), for the optimal layouts, the rules of thumb and the thesis' "
+      "patterns, and the "
+      "median and 5-95 % range of {} random layouts per sensor count. Sensor count on a "
+      "logarithmic axis.",
       aggregate_label(d.aggregate), d.snapshot_count(), estimator_label(d.estimator),
       d.random.empty() ? 0 : d.random.front().values.size());
   return f;
@@ -47,49 +62,63 @@ std::optional<Figure> random_figure(const ReportData& d) {
   Figure f;
   f.id = "random_layouts";
   f.height_px = 80 + 330 * static_cast<int>(d.random.size());
-  std::string script = fmt::format("set multiplot layout {},1\nset style fill transparent solid 0.55 border lc rgb '#0072B2'\n"
-                                   "set ylabel 'Share of layouts [%]'\nset yrange [0:*]\nset key top right font ',10'\n",
-                                   d.random.size());
+  std::string script = fmt::format(
+      "set multiplot layout {},1\nset style fill transparent solid 0.55 border lc rgb '#0072B2'\n"
+      "set ylabel 'Share of layouts [%]'\nset yrange [0:*]\nset key top right font ',10'\n",
+      d.random.size());
   const auto opt = d.optimal();
   for (std::size_t p = 0; p < d.random.size(); ++p) {
     const RandomDistribution& r = d.random[p];
-    const double lo = 100 * r.values.front(), hi = 100 * std::max(r.values.back(), r.values.front() + 1e-9);
+    const double lo = 100 * r.values.front(),
+                 hi = 100 * std::max(r.values.back(), r.values.front() + 1e-9);
     const int bins = 30;
     const double width = (hi - lo) / bins;
     std::vector<int> counts(bins, 0);
-    for (double v : r.values) counts[std::min(bins - 1, static_cast<int>((100 * v - lo) / width))]++;
+    for (double v : r.values)
+      counts[std::min(bins - 1, static_cast<int>((100 * v - lo) / width))]++;
     std::string data;
     for (int b = 0; b < bins; ++b) {
-      data += fmt::format("{:.6f} {:.6f}\n", lo + (b + 0.5) * width, 100.0 * counts[b] / static_cast<double>(r.values.size()));
+      data += fmt::format("{:.6f} {:.6f}\n", lo + (b + 0.5) * width,
+                          100.0 * counts[b] / static_cast<double>(r.values.size()));
     }
     const std::string file = fmt::format("random_k{}.dat", r.sensors);
     f.data.emplace_back(file, data);
     script += "unset arrow\nunset label\n";
-    script += fmt::format("set boxwidth {:.6f}\nset xlabel '{} of the volume error, k = {} [%]'\n", width * 0.92,
-                          aggregate_short(d.aggregate), r.sensors);
+    script += fmt::format("set boxwidth {:.6f}\nset xlabel '{} of the volume error, k = {} [%]'\n",
+                          width * 0.92, aggregate_short(d.aggregate), r.sensors);
     std::string marks = fmt::format(
-        ", NaN with lines lc rgb '#555555' dt 2 lw 2 title 'P5 {:.2f} %, median {:.2f} %, P95 {:.2f} %'",
+        ", NaN with lines lc rgb '#555555' dt 2 lw 2 title 'P5 {:.2f} %, median {:.2f} %, P95 "
+        "{:.2f} %'",
         100 * r.p5, 100 * r.median, 100 * r.p95);
     for (double q : {r.p5, r.median, r.p95}) {
-      script += fmt::format("set arrow from {0:.6f},graph 0 to {0:.6f},graph 1 nohead lc rgb '#555555' dt 2 lw 2\n", 100 * q);
+      script += fmt::format(
+          "set arrow from {0:.6f},graph 0 to {0:.6f},graph 1 nohead lc rgb '#555555' dt 2 lw 2\n",
+          100 * q);
     }
     auto mark = [&](const LayoutResult* l, const char* colour) {
       if (!l) return;
-      script += fmt::format("set arrow from {0:.6f},graph 0 to {0:.6f},graph 0.9 nohead lc rgb '{1}' lw 3\n",
-                            100 * l->eval.value, colour);
+      script += fmt::format(
+          "set arrow from {0:.6f},graph 0 to {0:.6f},graph 0.9 nohead lc rgb '{1}' lw 3\n",
+          100 * l->eval.value, colour);
       marks += fmt::format(", NaN with lines lc rgb '{}' lw 3 title {}", colour,
                            gp_quote(fmt::format("{}: {:.2f} %", l->label, 100 * l->eval.value)));
     };
-    mark(r.sensors == 1 ? d.find("1/6D") : r.sensors == 2 ? d.find("1/6D-pair") : nullptr, "#D55E00");
+    mark(r.sensors == 1   ? d.find("1/6D")
+         : r.sensors == 2 ? d.find("1/6D-pair")
+                          : nullptr,
+         "#D55E00");
     for (const LayoutResult* o : opt)
       if (static_cast<int>(o->layout.size()) == r.sensors) mark(o, "#009E73");
-    script += fmt::format("plot '{}' using 1:2 with boxes lc rgb '#56B4E9' title '{} random layouts'{}\n", file,
-                          r.values.size(), marks);
+    script +=
+        fmt::format("plot '{}' using 1:2 with boxes lc rgb '#56B4E9' title '{} random layouts'{}\n",
+                    file, r.values.size(), marks);
   }
   f.script = script + "unset multiplot\n";
   f.caption = fmt::format(
-      "Distribution of the inventory error of random sensor placements: share of {} random layouts [%] per bin "
-      "of the {} of the relative volume error [%], one panel per sensor count. Dashed: P5, median and P95; "
+      "Distribution of the inventory error of random sensor placements: share of {} random layouts "
+      "[%] per bin "
+      "of the {} of the relative volume error [%], one panel per sensor count. Dashed: P5, median "
+      "and P95; "
       "orange: the 1/6 D rule; green: the optimal layout with as many sensors.",
       d.random.front().values.size(), aggregate_label(d.aggregate));
   return f;
@@ -103,7 +132,8 @@ std::optional<Figure> train_test_figure(const ReportData& d) {
   std::string data;
   for (const LayoutResult* o : opt) {
     any = any || o->file_train || o->file_test;
-    data += fmt::format("\"{}\" {:.6f} {:.6f} {:.6f}\n", o->label, o->file_train ? 100 * o->file_train->value : kNaN,
+    data += fmt::format("\"{}\" {:.6f} {:.6f} {:.6f}\n", o->label,
+                        o->file_train ? 100 * o->file_train->value : kNaN,
                         o->file_test ? 100 * o->file_test->value : kNaN, 100 * o->eval.value);
   }
   if (!any) return std::nullopt;
@@ -111,18 +141,25 @@ std::optional<Figure> train_test_figure(const ReportData& d) {
   f.id = "train_test";
   f.height_px = 520;
   f.data.emplace_back("train_test.dat", data);
-  const std::string objective = d.file && !d.file->objective.empty() ? d.file->objective : d.aggregate;
+  const std::string objective =
+      d.file && !d.file->objective.empty() ? d.file->objective : d.aggregate;
   f.script = fmt::format(
-      "set style data histograms\nset style histogram clustered gap 1.5\nset style fill solid 0.85 border -1\n"
-      "set boxwidth 0.9\nset yrange [0:*]\nset ylabel '{} of the volume error [%]'\nset xlabel 'Layout'\n"
+      "set style data histograms\nset style histogram clustered gap 1.5\nset style fill solid 0.85 "
+      "border -1\n"
+      "set boxwidth 0.9\nset yrange [0:*]\nset ylabel '{} of the volume error [%]'\nset xlabel "
+      "'Layout'\n"
       "set key top right\nset grid ytics\n"
       "plot 'train_test.dat' using 2:xtic(1) lt 1 title 'training runs (layouts.json)', "
-      "'' using 3 lt 2 title 'held-out runs (layouts.json)', '' using 4 lt 3 title 'this report''s runs'\n",
+      "'' using 3 lt 2 title 'held-out runs (layouts.json)', '' using 4 lt 3 title 'this report''s "
+      "runs'\n",
       aggregate_short(objective));
   f.caption = fmt::format(
-      "Training against held-out error of the layouts of layouts.json: the {} of the relative volume error [%] that "
-      "`silosense optimize` measured on the runs it tuned the layouts on and on the runs it held out, beside "
-      "this report's own evaluation. A held-out bar well above its training bar means the layout fits the "
+      "Training against held-out error of the layouts of layouts.json: the {} of the relative "
+      "volume error [%] that "
+      "`silosense optimize` measured on the runs it tuned the layouts on and on the runs it held "
+      "out, beside "
+      "this report's own evaluation. A held-out bar well above its training bar means the layout "
+      "fits the "
       "training snapshots' grains, not the silo.",
       aggregate_label(objective));
   return f;

@@ -1,6 +1,7 @@
 #include "silosense/report/gnuplot.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,7 +10,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
@@ -46,7 +46,8 @@ std::string find_gnuplot() {
   if (const char* env = std::getenv("SILOSENSE_GNUPLOT"); env && *env) {
     if (::access(env, X_OK) == 0) return env;
     throw io::RuntimeFailure(fmt::format(
-        "report: SILOSENSE_GNUPLOT={} is not an executable; unset it to use gnuplot from PATH", env));
+        "report: SILOSENSE_GNUPLOT={} is not an executable; unset it to use gnuplot from PATH",
+        env));
   }
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "/usr/bin:/bin");
@@ -76,7 +77,8 @@ std::string gp_style() {
          "set linetype cycle 8\n";
 }
 
-std::string render_figure(const std::string& gnuplot, const std::string& plots_dir, const Figure& figure) {
+std::string render_figure(const std::string& gnuplot, const std::string& plots_dir,
+                          const Figure& figure) {
   // Absolute: the child changes into the folder before it opens the log.
   const fs::path dir = fs::absolute(plots_dir);
   fs::create_directories(dir);
@@ -105,9 +107,10 @@ std::string render_figure(const std::string& gnuplot, const std::string& plots_d
   const int spawn_rc = posix_spawn(&pid, gnuplot.c_str(), &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_rc != 0) {
-    throw io::RuntimeFailure(fmt::format("report: cannot run {} in {} ({}); is the folder writable, and is "
-                                         "gnuplot (Debian package gnuplot-nox) installed?",
-                                         gnuplot, dir.string(), std::strerror(spawn_rc)));
+    throw io::RuntimeFailure(
+        fmt::format("report: cannot run {} in {} ({}); is the folder writable, and is "
+                    "gnuplot (Debian package gnuplot-nox) installed?",
+                    gnuplot, dir.string(), std::strerror(spawn_rc)));
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -115,12 +118,12 @@ std::string render_figure(const std::string& gnuplot, const std::string& plots_d
   const std::string messages = read_text(log);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw io::RuntimeFailure(fmt::format("report: gnuplot failed on {} (exit status {}):\n{}",
-                                         script.string(), WIFEXITED(status) ? WEXITSTATUS(status) : -1,
-                                         messages));
+                                         script.string(),
+                                         WIFEXITED(status) ? WEXITSTATUS(status) : -1, messages));
   }
   if (!fs::exists(png) || fs::file_size(png) == 0) {
-    throw io::RuntimeFailure(fmt::format("report: gnuplot ran {} but wrote no {}:\n{}", script.string(),
-                                         png.string(), messages));
+    throw io::RuntimeFailure(fmt::format("report: gnuplot ran {} but wrote no {}:\n{}",
+                                         script.string(), png.string(), messages));
   }
   return png.string();
 }

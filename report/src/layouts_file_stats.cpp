@@ -23,7 +23,8 @@ std::optional<FileErrorStats> stats_of(const nlohmann::json& layout, const char*
   const auto cur = block->find("relative_to_current");
   if (cur == block->end() || !cur->is_object()) return std::nullopt;
   FileErrorStats s;
-  s.value = block->contains("value") ? number_or_zero(*block, "value") : number_or_zero(*cur, "max_abs");
+  s.value =
+      block->contains("value") ? number_or_zero(*block, "value") : number_or_zero(*cur, "max_abs");
   s.count = static_cast<std::size_t>(number_or_zero(*cur, "count"));
   s.mean_abs = number_or_zero(*cur, "mean_abs");
   s.max_abs = number_or_zero(*cur, "max_abs");

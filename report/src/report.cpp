@@ -61,44 +61,62 @@ class Builder {
 void method_section(Document& doc, const ReportData& d, const ReportOptions& o) {
   doc.heading(2, "Method", "method");
   doc.bullets({
-      "**Reference volume**: the TIN integral of the bed top inside the wall (the envelope of the grains, what an "
+      "**Reference volume**: the TIN integral of the bed top inside the wall (the envelope of the "
+      "grains, what an "
       "ideal dense scanner sees), computed by `silosense volume` for every snapshot.",
-      fmt::format("**Estimated volume**: {} from the readings of the layout's sensors; sensor model {}{}.",
-                  estimator_label(d.estimator), o.settings.sensor,
-                  o.settings.noise_sigma_m > 0 || o.settings.noise_bias_m != 0
-                      ? fmt::format(" with noise sigma {} m and bias {} m", o.settings.noise_sigma_m, o.settings.noise_bias_m)
-                      : " without noise"),
-      "**Error** of a snapshot: e = (V_est - V_ref) / V_ref, relative to the volume in the silo; snapshots below "
+      fmt::format(
+          "**Estimated volume**: {} from the readings of the layout's sensors; sensor model {}{}.",
+          estimator_label(d.estimator), o.settings.sensor,
+          o.settings.noise_sigma_m > 0 || o.settings.noise_bias_m != 0
+              ? fmt::format(" with noise sigma {} m and bias {} m", o.settings.noise_sigma_m,
+                            o.settings.noise_bias_m)
+              : " without noise"),
+      "**Error** of a snapshot: e = (V_est - V_ref) / V_ref, relative to the volume in the silo; "
+      "snapshots below "
       "0.1 % of capacity are left out of the statistics.",
-      fmt::format("**Objective**: the {} of e over the snapshots, as `silosense optimize` minimises it.", aggregate_label(d.aggregate)),
-      fmt::format("**Thesis layouts**: 18 points on two equal-area rings (6 at r/R = 0.41, 12 at r/R = 0.82), 3 points "
-                  "at 1/6 D from the wall (r = 2R/3) 120 deg apart, the 1/6 D pair at 0 and 180 deg; the thesis did "
-                  "not print its lid coordinates, so these are silosense's documented patterns. Its 2 and 1 random "
-                  "points are the first seeded draw (seed {}) of a uniform-in-area placement.", o.settings.seed),
-      fmt::format("**Random placements**: {} layouts per sensor count, uniform in area over the lid, seeded.", o.random_draws),
-      "**Why 1/6 D**: for an axisymmetric cone h(r) = h0 + s r the area-mean height equals h(2R/3), the height at "
+      fmt::format(
+          "**Objective**: the {} of e over the snapshots, as `silosense optimize` minimises it.",
+          aggregate_label(d.aggregate)),
+      fmt::format("**Thesis layouts**: 18 points on two equal-area rings (6 at r/R = 0.41, 12 at "
+                  "r/R = 0.82), 3 points "
+                  "at 1/6 D from the wall (r = 2R/3) 120 deg apart, the 1/6 D pair at 0 and 180 "
+                  "deg; the thesis did "
+                  "not print its lid coordinates, so these are silosense's documented patterns. "
+                  "Its 2 and 1 random "
+                  "points are the first seeded draw (seed {}) of a uniform-in-area placement.",
+                  o.settings.seed),
+      fmt::format("**Random placements**: {} layouts per sensor count, uniform in area over the "
+                  "lid, seeded.",
+                  o.random_draws),
+      "**Why 1/6 D**: for an axisymmetric cone h(r) = h0 + s r the area-mean height equals "
+      "h(2R/3), the height at "
       "D/6 from the wall, for any slope; side discharge breaks the symmetry.",
   });
   doc.paragraph("**Beverloo estimate** of the discharge rate, drawn on each discharge curve:");
-  doc.code(fmt::format("W = C rho_b sqrt(g) (D_h - k d)^(5/2)     C = {}, k = {}, g = {} m/s^2\n"
-                       "rho_b: bulk density of the settled bed = mass inside / reference volume of the first snapshot\n"
-                       "D_h:   hydraulic diameter of the gate, 4 A / P (a circle: its diameter)\n"
-                       "d:     mean grain diameter of the first snapshot",
-                       o.beverloo.c, o.beverloo.k, kGravity_m_s2));
+  doc.code(
+      fmt::format("W = C rho_b sqrt(g) (D_h - k d)^(5/2)     C = {}, k = {}, g = {} m/s^2\n"
+                  "rho_b: bulk density of the settled bed = mass inside / reference volume of the "
+                  "first snapshot\n"
+                  "D_h:   hydraulic diameter of the gate, 4 A / P (a circle: its diameter)\n"
+                  "d:     mean grain diameter of the first snapshot",
+                  o.beverloo.c, o.beverloo.k, kGravity_m_s2));
 }
 
 }  // namespace
 
 io::Problems ReportOptions::check() const {
   io::Problems p;
-  if (inputs.empty()) p.add("report: no input files: give run files (RUN.h5) or surface files (SURFACES.h5)");
+  if (inputs.empty())
+    p.add("report: no input files: give run files (RUN.h5) or surface files (SURFACES.h5)");
   for (const auto& f : inputs)
     if (!fs::exists(f)) p.add(fmt::format("report: input {} does not exist", f));
-  if (layouts_json && !fs::exists(*layouts_json)) p.add(fmt::format("--layouts {} does not exist", *layouts_json));
+  if (layouts_json && !fs::exists(*layouts_json))
+    p.add(fmt::format("--layouts {} does not exist", *layouts_json));
   if (out_dir.empty()) p.add("-o: give the output folder");
   if (random_draws < 0) p.add(fmt::format("--random-draws {} must be >= 0", random_draws));
   if (max_map_snapshots < 1) p.add(fmt::format("--maps {} must be >= 1", max_map_snapshots));
-  if (max_section_snapshots < 1) p.add(fmt::format("--sections {} must be >= 1", max_section_snapshots));
+  if (max_section_snapshots < 1)
+    p.add(fmt::format("--sections {} must be >= 1", max_section_snapshots));
   if (!(beverloo.c > 0.0)) p.add(fmt::format("--beverloo-c {} must be > 0", beverloo.c));
   if (!(beverloo.k >= 0.0)) p.add(fmt::format("--beverloo-k {} must be >= 0", beverloo.k));
   optimize::RunSettings s = settings;
@@ -127,14 +145,16 @@ ReportSummary write_report(const ReportOptions& options) {
   doc.heading(2, "Summary", "summary");
   doc.callout(text.headline, text.points);
   doc.heading(2, "Scenarios", "scenarios");
-  doc.paragraph(fmt::format("{} scenario(s), {} snapshots in all, silo radius R = {:.3f} m, capacity {:.3f} m^3.",
-                            d.scenarios.size(), d.snapshot_count(), d.silo_radius_m, d.capacity_m3));
+  doc.paragraph(fmt::format(
+      "{} scenario(s), {} snapshots in all, silo radius R = {:.3f} m, capacity {:.3f} m^3.",
+      d.scenarios.size(), d.snapshot_count(), d.silo_radius_m, d.capacity_m3));
   b.table(scenario_table(d));
   for (std::size_t i = 0; i < d.scenarios.size(); ++i) {
     const ScenarioData& s = d.scenarios[i];
     doc.heading(2, "Scenario " + s.name, fmt::format("scenario-{}", i + 1));
-    doc.paragraph(fmt::format("From `{}`: {} snapshots from t = {:.2f} s to {:.2f} s; gate: {}.", s.source,
-                              s.fields.size(), s.fields.front().time_s, s.fields.back().time_s, s.gate_text));
+    doc.paragraph(fmt::format("From `{}`: {} snapshots from t = {:.2f} s to {:.2f} s; gate: {}.",
+                              s.source, s.fields.size(), s.fields.front().time_s,
+                              s.fields.back().time_s, s.gate_text));
     b.figure(discharge_figure(d, s, i));
     b.figure(height_map_figure(d, s, i, options.max_map_snapshots));
     b.figure(section_figure(d, s, i, options.max_section_snapshots));
@@ -150,8 +170,11 @@ ReportSummary write_report(const ReportOptions& options) {
   b.table(random_table(d));
   doc.heading(2, "Train and test", "train-test");
   if (!options.layouts_json) {
-    doc.paragraph("No layouts.json was given (`--layouts`), so there are no optimal layouts and no training or "
-                  "held-out errors to compare. Run `silosense optimize ... --test RUN.h5 -o layouts.json` and pass it.");
+    doc.paragraph(
+        "No layouts.json was given (`--layouts`), so there are no optimal layouts and no training "
+        "or "
+        "held-out errors to compare. Run `silosense optimize ... --test RUN.h5 -o layouts.json` "
+        "and pass it.");
   } else {
     const auto fig = train_test_figure(d);
     if (!fig) doc.paragraph("layouts.json records no training or held-out errors for its layouts.");
@@ -163,15 +186,17 @@ ReportSummary write_report(const ReportOptions& options) {
   b.table(positions_table(d));
   method_section(doc, d, options);
 
-  const std::string subtitle = fmt::format("{} · {} scenario(s), {} snapshots · estimator {} · objective {} · sensor {}",
-                                           io::version_string(), d.scenarios.size(), d.snapshot_count(), d.estimator,
-                                           d.aggregate, options.settings.sensor);
+  const std::string subtitle =
+      fmt::format("{} · {} scenario(s), {} snapshots · estimator {} · objective {} · sensor {}",
+                  io::version_string(), d.scenarios.size(), d.snapshot_count(), d.estimator,
+                  d.aggregate, options.settings.sensor);
   const fs::path dir(options.out_dir);
   write_file(dir / "index.html", doc.html(options.title, subtitle));
   write_file(dir / "report.md", doc.markdown(options.title, subtitle));
   summary.index_html = fs::absolute(dir / "index.html").string();
   summary.report_md = fs::absolute(dir / "report.md").string();
-  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::ordered_json summary_doc{{"tool_version", io::version_string()},
                                            {"headline", summary.headline},
                                            {"recommended_layout", summary.recommended_layout},

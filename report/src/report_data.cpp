@@ -22,7 +22,8 @@ void say(const ReportOptions& o, const std::string& line) {
 
 std::string describe_gate(const io::Gate& g) {
   if (g.shape == "circle") {
-    return fmt::format("circle d = {:.3f} m at ({:.3f}, {:.3f}) m", 2 * g.radius_m, g.center_x_m, g.center_y_m);
+    return fmt::format("circle d = {:.3f} m at ({:.3f}, {:.3f}) m", 2 * g.radius_m, g.center_x_m,
+                       g.center_y_m);
   }
   return fmt::format("rectangle {:.3f} x {:.3f} m at ({:.3f}, {:.3f}) m", g.size_x_m, g.size_y_m,
                      g.center_x_m, g.center_y_m);
@@ -59,25 +60,28 @@ ScenarioData load_scenario(const std::string& path, const ReportOptions& options
     s.name = s.fields.front().scenario_name.empty() ? stem : s.fields.front().scenario_name;
   }
   const double v0 = s.fields.front().reference_volume_m3;
-  if (!s.history.empty() && v0 > 0.0) s.bulk_density_kg_m3 = mass_at(s.history, s.fields.front().time_s) / v0;
+  if (!s.history.empty() && v0 > 0.0)
+    s.bulk_density_kg_m3 = mass_at(s.history, s.fields.front().time_s) / v0;
   s.gate_text = "none recorded";
   if (s.silo && !s.silo->gates.empty()) {
     const io::Gate& g = s.silo->gates.front();
     s.gate_text = describe_gate(g);
-    for (std::size_t i = 1; i < s.silo->gates.size(); ++i) s.gate_text += "; " + describe_gate(s.silo->gates[i]);
+    for (std::size_t i = 1; i < s.silo->gates.size(); ++i)
+      s.gate_text += "; " + describe_gate(s.silo->gates[i]);
     if (std::hypot(g.center_x_m, g.center_y_m) > 1e-6 * s.silo->radius_m) {
       s.section_angle_rad = std::atan2(g.center_y_m, g.center_x_m);
     }
     if (std::isfinite(s.bulk_density_kg_m3) && std::isfinite(s.grain_diameter_m)) {
-      s.beverloo = beverloo_estimate(s.silo->gates, s.bulk_density_kg_m3, s.grain_diameter_m, options.beverloo);
+      s.beverloo = beverloo_estimate(s.silo->gates, s.bulk_density_kg_m3, s.grain_diameter_m,
+                                     options.beverloo);
       s.measured = measured_rate(s.history, s.beverloo->open_time_s);
     }
   }
   return s;
 }
 
-LayoutResult evaluate(const ReportData& d, optimize::Layout layout, std::string label, std::string group,
-                      const std::string& sensor_model) {
+LayoutResult evaluate(const ReportData& d, optimize::Layout layout, std::string label,
+                      std::string group, const std::string& sensor_model) {
   layout.sensor_model = sensor_model;
   LayoutResult r;
   r.eval = d.objective->evaluate(layout);
@@ -101,7 +105,8 @@ std::vector<const LayoutResult*> ReportData::optimal() const {
   std::vector<const LayoutResult*> out;
   for (const auto& l : layouts)
     if (l.group == "optimal") out.push_back(&l);
-  std::stable_sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->layout.size() < b->layout.size(); });
+  std::stable_sort(out.begin(), out.end(),
+                   [](auto* a, auto* b) { return a->layout.size() < b->layout.size(); });
   return out;
 }
 
@@ -129,13 +134,14 @@ double sample_bilinear(const io::HeightField& f, double x_m, double y_m) {
   if (f.nx < 2 || f.ny < 2 || !(f.spacing_m > 0.0)) return kNaN;
   const double u = (x_m - f.origin_x_m) / f.spacing_m;
   const double v = (y_m - f.origin_y_m) / f.spacing_m;
-  if (u < 0.0 || v < 0.0 || u > static_cast<double>(f.nx - 1) || v > static_cast<double>(f.ny - 1)) return kNaN;
+  if (u < 0.0 || v < 0.0 || u > static_cast<double>(f.nx - 1) || v > static_cast<double>(f.ny - 1))
+    return kNaN;
   const auto i = std::min(static_cast<std::size_t>(u), f.nx - 2);
   const auto j = std::min(static_cast<std::size_t>(v), f.ny - 2);
   const double a = u - static_cast<double>(i);
   const double b = v - static_cast<double>(j);
-  return (1 - a) * (1 - b) * f.at(i, j) + a * (1 - b) * f.at(i + 1, j) + (1 - a) * b * f.at(i, j + 1) +
-         a * b * f.at(i + 1, j + 1);
+  return (1 - a) * (1 - b) * f.at(i, j) + a * (1 - b) * f.at(i + 1, j) +
+         (1 - a) * b * f.at(i, j + 1) + a * b * f.at(i + 1, j + 1);
 }
 
 optimize::ErrorStats scenario_stats(const ReportData& data, const LayoutResult& layout,
@@ -143,7 +149,8 @@ optimize::ErrorStats scenario_stats(const ReportData& data, const LayoutResult& 
   std::vector<double> e, w;
   for (std::size_t i = 0; i < scenario.fields.size(); ++i) {
     const optimize::SnapshotError& s = layout.eval.snapshots.at(scenario.first + i);
-    const bool counted = s.reference_m3 > optimize::kMinCurrentFractionOfCapacity * data.capacity_m3;
+    const bool counted =
+        s.reference_m3 > optimize::kMinCurrentFractionOfCapacity * data.capacity_m3;
     e.push_back(counted ? s.relative_to_current : 0.0);
     w.push_back(counted ? 1.0 : 0.0);
   }
@@ -161,8 +168,10 @@ ReportData build_report_data(const ReportOptions& options) {
     const double r = s.fields.front().silo_radius_m;
     if (d.silo_radius_m == 0.0) d.silo_radius_m = r;
     if (std::abs(r - d.silo_radius_m) > 1e-9 * d.silo_radius_m) {
-      throw io::InputError(fmt::format("{}: silo radius {} m differs from {} m of {}; one report covers one "
-                                       "silo size", path, r, d.silo_radius_m, options.inputs.front()));
+      throw io::InputError(
+          fmt::format("{}: silo radius {} m differs from {} m of {}; one report covers one "
+                      "silo size",
+                      path, r, d.silo_radius_m, options.inputs.front()));
     }
     if (silo_height == 0.0 && s.silo) silo_height = s.silo->height_m;
     s.first = all.size();
@@ -177,7 +186,8 @@ ReportData build_report_data(const ReportOptions& options) {
   model.mount_height_m = rs.mount_height_m > 0.0 ? rs.mount_height_m : silo_height;
   model.noise = {rs.noise_sigma_m, rs.noise_bias_m, rs.seed};
   d.sampler = optimize::make_sensor_sampler(model);
-  d.objective = std::make_unique<optimize::Objective>(std::move(all), d.sampler, rs.objective_options(silo_height));
+  d.objective = std::make_unique<optimize::Objective>(std::move(all), d.sampler,
+                                                      rs.objective_options(silo_height));
   d.capacity_m3 = d.objective->capacity_m3();
   d.aggregate = rs.objective;
   d.estimator = rs.estimator;
@@ -208,13 +218,15 @@ ReportData build_report_data(const ReportOptions& options) {
     for (std::size_t i = 0; i < file_layouts.size(); ++i) {
       const optimize::Layout& l = file_layouts[i];
       if (std::abs(l.silo_radius_m - R) > 1e-9 * R) {
-        throw io::InputError(fmt::format("{}: layout '{}' is for a silo of radius {} m, the runs have {} m",
-                                         path, l.name, l.silo_radius_m, R));
+        throw io::InputError(
+            fmt::format("{}: layout '{}' is for a silo of radius {} m, the runs have {} m", path,
+                        l.name, l.silo_radius_m, R));
       }
       // Only the optimizer's own layouts are "optimal"; anything else in the file (a heuristic that
       // `evaluate --json` wrote beside them, a hand-made layout) is reported under its name.
       const bool optimal = l.name.rfind("optimized", 0) == 0;
-      const std::string label = optimal ? fmt::format("optimal k = {}", l.size()) : l.name + " (layouts.json)";
+      const std::string label =
+          optimal ? fmt::format("optimal k = {}", l.size()) : l.name + " (layouts.json)";
       LayoutResult r = evaluate(d, l, label, optimal ? "optimal" : "layouts.json", rs.sensor);
       if (i < d.file->layouts.size()) {
         r.file_train = d.file->layouts[i].train;
@@ -229,11 +241,13 @@ ReportData build_report_data(const ReportOptions& options) {
   std::sort(ks.begin(), ks.end());
   ks.erase(std::unique(ks.begin(), ks.end()), ks.end());
   for (int k : ks) {
-    if (k > 8 || options.random_draws <= 0) continue;  // past a handful of sensors placement barely matters
+    if (k > 8 || options.random_draws <= 0)
+      continue;  // past a handful of sensors placement barely matters
     say(options, fmt::format("{} random layouts of {} sensor(s)", options.random_draws, k));
     RandomDistribution dist;
     dist.sensors = k;
-    for (auto& l : optimize::random_layouts(R, k, options.random_draws, rs.seed + 1000 + static_cast<std::uint64_t>(k))) {
+    for (auto& l : optimize::random_layouts(R, k, options.random_draws,
+                                            rs.seed + 1000 + static_cast<std::uint64_t>(k))) {
       l.sensor_model = rs.sensor;
       dist.values.push_back(d.objective->value(l));
     }

@@ -8,20 +8,20 @@
 #include <string>
 #include <vector>
 
-#include "silosense/report/beverloo.h"
 #include "layouts_file_stats.h"
-#include "silosense/report/report.h"
 #include "silosense/io/height_field.h"
 #include "silosense/optimize/objective.h"
+#include "silosense/report/beverloo.h"
+#include "silosense/report/report.h"
 
 namespace silosense::report {
 
 inline constexpr double kNaN = std::nan("");
 
 struct ScenarioData {
-  std::string name;    // the run's scenario name, else the file stem
-  std::string source;  // the input path
-  bool is_run = false; // a snapshot file (history, gates) rather than a surface file
+  std::string name;     // the run's scenario name, else the file stem
+  std::string source;   // the input path
+  bool is_run = false;  // a snapshot file (history, gates) rather than a surface file
   std::vector<io::HeightField> fields;
   std::size_t first = 0;  // index of fields[0] in the combined snapshot set
   std::vector<io::HistorySample> history;
@@ -36,8 +36,8 @@ struct ScenarioData {
 
 struct LayoutResult {
   optimize::Layout layout;
-  std::string label;  // thesis wording: "18 points", "2 points 1/6 D", "optimal k = 2"
-  std::string group;  // "thesis", "heuristic", "optimal"
+  std::string label;          // thesis wording: "18 points", "2 points 1/6 D", "optimal k = 2"
+  std::string group;          // "thesis", "heuristic", "optimal"
   optimize::Evaluation eval;  // over every snapshot of every scenario
   std::optional<FileErrorStats> file_train;
   std::optional<FileErrorStats> file_test;

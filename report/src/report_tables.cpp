@@ -28,7 +28,8 @@ double surface_std(const io::HeightField& f) {
 }
 
 // Mean and standard deviation of a layout's readings over one snapshot.
-std::pair<double, double> reading_stats(const ReportData& d, const optimize::Layout& l, const io::HeightField& f) {
+std::pair<double, double> reading_stats(const ReportData& d, const optimize::Layout& l,
+                                        const io::HeightField& f) {
   double s = 0, ss = 0;
   const auto readings = optimize::read_layout(l, f, d.sampler);
   for (const auto& r : readings) {
@@ -48,34 +49,46 @@ double degrees(double rad) {
 }  // namespace
 
 Table scenario_table(const ReportData& d) {
-  Table t{"scenarios", "Scenarios", "One row per input file: its snapshots, gate, grains and the discharge rate of the "
-          "run against the Beverloo estimate.", {}, {}};
-  t.columns = {{"scenario", "", ""}, {"file", "", ""}, {"snapshots", "", ""}, {"first t", "s", ""}, {"last t", "s", ""},
-               {"gate", "", ""}, {"grain d", "m", ""}, {"bulk density", "kg/m^3", ""}, {"Beverloo W", "kg/s", ""},
-               {"DEM W", "kg/s", ""}, {"DEM / Beverloo", "", ""}};
+  Table t{"scenarios",
+          "Scenarios",
+          "One row per input file: its snapshots, gate, grains and the discharge rate of the "
+          "run against the Beverloo estimate.",
+          {},
+          {}};
+  t.columns = {{"scenario", "", ""},       {"file", "", ""},
+               {"snapshots", "", ""},      {"first t", "s", ""},
+               {"last t", "s", ""},        {"gate", "", ""},
+               {"grain d", "m", ""},       {"bulk density", "kg/m^3", ""},
+               {"Beverloo W", "kg/s", ""}, {"DEM W", "kg/s", ""},
+               {"DEM / Beverloo", "", ""}};
   for (const auto& s : d.scenarios) {
     const double bev = s.beverloo ? s.beverloo->rate_kg_s : kNaN;
     const double dem = s.measured ? s.measured->rate_kg_s : kNaN;
     t.add_row({Cell::str(s.name), Cell::str(std::filesystem::path(s.source).filename().string()),
-               Cell::integer(static_cast<long long>(s.fields.size())), Cell::num(s.fields.front().time_s, 2),
-               Cell::num(s.fields.back().time_s, 2), Cell::str(s.gate_text), Cell::num(s.grain_diameter_m, 4),
+               Cell::integer(static_cast<long long>(s.fields.size())),
+               Cell::num(s.fields.front().time_s, 2), Cell::num(s.fields.back().time_s, 2),
+               Cell::str(s.gate_text), Cell::num(s.grain_diameter_m, 4),
                Cell::num(s.bulk_density_kg_m3, 0), Cell::num(bev, 3), Cell::num(dem, 3),
                Cell::num(bev > 0 ? dem / bev : kNaN, 2)});
   }
   return t;
 }
 
-Table levels_table(const ReportData& d, const ScenarioData& s, std::size_t index, std::size_t max_columns) {
+Table levels_table(const ReportData& d, const ScenarioData& s, std::size_t index,
+                   std::size_t max_columns) {
   const LayoutResult& l = *d.find("thesis-18");
   const auto picks = spread_indices(s.fields.size(), max_columns);
   Table t;
   t.id = fmt::format("levels_s{}", index + 1);
   t.title = fmt::format("Levels at the 18 lid points, {}", s.name);
   t.caption = fmt::format(
-      "In the form of the thesis' Tables 6.1 and 6.6: the level [m] each of the 18 sensors reads ({} model) at "
-      "{} snapshots{}, then the average and standard deviation of the 18 levels, the volume estimated from "
+      "In the form of the thesis' Tables 6.1 and 6.6: the level [m] each of the 18 sensors reads "
+      "({} model) at "
+      "{} snapshots{}, then the average and standard deviation of the 18 levels, the volume "
+      "estimated from "
       "them and the reference volume.",
-      l.layout.sensor_model, picks.size(), picks.size() < s.fields.size() ? " spread over the run" : "");
+      l.layout.sensor_model, picks.size(),
+      picks.size() < s.fields.size() ? " spread over the run" : "");
   t.columns = {{"point", "", ""}, {"r", "m", ""}, {"theta", "deg", ""}};
   std::vector<std::vector<optimize::Reading>> readings;
   for (std::size_t p : picks) {
@@ -84,7 +97,8 @@ Table levels_table(const ReportData& d, const ScenarioData& s, std::size_t index
   }
   for (std::size_t i = 0; i < l.layout.size(); ++i) {
     const auto& pos = l.layout.sensors[i];
-    std::vector<Cell> row{Cell::str(fmt::format("p{:02}", i + 1)), Cell::num(pos.r_m, 3), Cell::num(degrees(pos.theta_rad), 0)};
+    std::vector<Cell> row{Cell::str(fmt::format("p{:02}", i + 1)), Cell::num(pos.r_m, 3),
+                          Cell::num(degrees(pos.theta_rad), 0)};
     for (const auto& r : readings) row.push_back(Cell::num(r[i].height_m, 3));
     t.add_row(std::move(row));
   }
@@ -93,11 +107,22 @@ Table levels_table(const ReportData& d, const ScenarioData& s, std::size_t index
     for (std::size_t c = 0; c < picks.size(); ++c) row.push_back(Cell::num(value(c), decimals));
     t.add_row(std::move(row));
   };
-  summary_row("average level [m]", [&](std::size_t c) { return reading_stats(d, l.layout, s.fields[picks[c]]).first; }, 3);
-  summary_row("std of levels [m]", [&](std::size_t c) { return reading_stats(d, l.layout, s.fields[picks[c]]).second; }, 3);
-  summary_row("estimated volume [m^3]", [&](std::size_t c) { return l.eval.snapshots[s.first + picks[c]].estimate_m3; }, 3);
-  summary_row("reference volume [m^3]", [&](std::size_t c) { return s.fields[picks[c]].reference_volume_m3; }, 3);
-  summary_row("error [%]", [&](std::size_t c) { return 100 * l.eval.snapshots[s.first + picks[c]].relative_to_current; }, 2);
+  summary_row(
+      "average level [m]",
+      [&](std::size_t c) { return reading_stats(d, l.layout, s.fields[picks[c]]).first; }, 3);
+  summary_row(
+      "std of levels [m]",
+      [&](std::size_t c) { return reading_stats(d, l.layout, s.fields[picks[c]]).second; }, 3);
+  summary_row(
+      "estimated volume [m^3]",
+      [&](std::size_t c) { return l.eval.snapshots[s.first + picks[c]].estimate_m3; }, 3);
+  summary_row(
+      "reference volume [m^3]",
+      [&](std::size_t c) { return s.fields[picks[c]].reference_volume_m3; }, 3);
+  summary_row(
+      "error [%]",
+      [&](std::size_t c) { return 100 * l.eval.snapshots[s.first + picks[c]].relative_to_current; },
+      2);
   return t;
 }
 
@@ -108,18 +133,24 @@ Table volume_table(const ReportData& d, const ScenarioData& s, std::size_t index
   t.id = fmt::format("volumes_s{}", index + 1);
   t.title = fmt::format("Estimated against reference volume, {}", s.name);
   t.caption = fmt::format(
-      "Per snapshot: the reference volume (TIN integral of the bed top inside the wall), the standard deviation "
-      "of the bed height over the whole surface and over the 18 lid points, and for each layout the estimated "
+      "Per snapshot: the reference volume (TIN integral of the bed top inside the wall), the "
+      "standard deviation "
+      "of the bed height over the whole surface and over the 18 lid points, and for each layout "
+      "the estimated "
       "volume ({}) and its error e = (V_est - V_ref) / V_ref.",
       estimator_label(d.estimator));
-  t.columns = {{"t", "s", ""}, {"V_ref", "m^3", ""}, {"std h surface", "m", ""}, {"std h 18 points", "m", ""}};
+  t.columns = {{"t", "s", ""},
+               {"V_ref", "m^3", ""},
+               {"std h surface", "m", ""},
+               {"std h 18 points", "m", ""}};
   for (const LayoutResult* l : layouts) {
     t.columns.push_back({"V_est", "m^3", l->label});
     t.columns.push_back({"e", "%", l->label});
   }
   for (std::size_t i = 0; i < s.fields.size(); ++i) {
     const io::HeightField& f = s.fields[i];
-    std::vector<Cell> row{Cell::num(f.time_s, 2), Cell::num(f.reference_volume_m3, 4), Cell::num(surface_std(f), 3),
+    std::vector<Cell> row{Cell::num(f.time_s, 2), Cell::num(f.reference_volume_m3, 4),
+                          Cell::num(surface_std(f), 3),
                           Cell::num(reading_stats(d, eighteen.layout, f).second, 3)};
     for (const LayoutResult* l : layouts) {
       const optimize::SnapshotError& e = l->eval.snapshots[s.first + i];
@@ -136,17 +167,22 @@ Table layout_error_table(const ReportData& d) {
   t.id = "layout_errors";
   t.title = "Error of every layout";
   t.caption = fmt::format(
-      "Relative volume error of each layout over all {} snapshots ({} estimator): per scenario the maximum "
-      "|e|, then over all snapshots the mean |e|, maximum |e|, 95th percentile of |e|, the bias (mean e, what a "
-      "calibration offset removes) and the scatter about it. The objective column is the {} the optimizer "
+      "Relative volume error of each layout over all {} snapshots ({} estimator): per scenario the "
+      "maximum "
+      "|e|, then over all snapshots the mean |e|, maximum |e|, 95th percentile of |e|, the bias "
+      "(mean e, what a "
+      "calibration offset removes) and the scatter about it. The objective column is the {} the "
+      "optimizer "
       "minimises.",
       d.snapshot_count(), estimator_label(d.estimator), aggregate_label(d.aggregate));
   t.columns = {{"layout", "", ""}, {"kind", "", ""}, {"k", "", ""}};
   for (const auto& s : d.scenarios) t.columns.push_back({s.name, "%", "max |e| by scenario"});
-  for (const char* c : {"mean |e|", "max |e|", "P95 |e|", "bias", "scatter"}) t.columns.push_back({c, "%", "all snapshots"});
+  for (const char* c : {"mean |e|", "max |e|", "P95 |e|", "bias", "scatter"})
+    t.columns.push_back({c, "%", "all snapshots"});
   t.columns.push_back({"objective", "%", ""});
   for (const auto& l : d.layouts) {
-    std::vector<Cell> row{Cell::str(l.label), Cell::str(l.group), Cell::integer(static_cast<long long>(l.layout.size()))};
+    std::vector<Cell> row{Cell::str(l.label), Cell::str(l.group),
+                          Cell::integer(static_cast<long long>(l.layout.size()))};
     for (const auto& s : d.scenarios) row.push_back(Cell::percent(scenario_stats(d, l, s).max_abs));
     const auto& c = l.eval.current;
     row.push_back(Cell::percent(c.mean_abs));
@@ -164,11 +200,13 @@ Table sensor_count_table(const ReportData& d) {
   Table t;
   t.id = "sensor_count";
   t.title = "Error against the number of sensors";
-  t.caption = fmt::format("For each sensor count k: the {} of the volume error of the optimal layout, of the best rule "
-                          "of thumb with k sensors, and the median, P5 and P95 over random layouts.",
-                          aggregate_label(d.aggregate));
-  t.columns = {{"k", "", ""}, {"optimal", "%", ""}, {"best rule of thumb", "", ""}, {"its error", "%", ""},
-               {"random median", "%", ""}, {"random P5", "%", ""}, {"random P95", "%", ""}};
+  t.caption = fmt::format(
+      "For each sensor count k: the {} of the volume error of the optimal layout, of the best rule "
+      "of thumb with k sensors, and the median, P5 and P95 over random layouts.",
+      aggregate_label(d.aggregate));
+  t.columns = {{"k", "", ""},          {"optimal", "%", ""},       {"best rule of thumb", "", ""},
+               {"its error", "%", ""}, {"random median", "%", ""}, {"random P5", "%", ""},
+               {"random P95", "%", ""}};
   std::vector<std::size_t> ks;
   for (const auto& l : d.layouts)
     if (l.layout.name.rfind("random", 0) != 0) ks.push_back(l.layout.size());
@@ -185,9 +223,11 @@ Table sensor_count_table(const ReportData& d) {
     const RandomDistribution* r = nullptr;
     for (const auto& dist : d.random)
       if (static_cast<std::size_t>(dist.sensors) == k) r = &dist;
-    t.add_row({Cell::integer(static_cast<long long>(k)), Cell::percent(opt ? opt->eval.value : kNaN),
-               Cell::str(rule ? rule->label : "\u2013"), Cell::percent(rule ? rule->eval.value : kNaN),
-               Cell::percent(r ? r->median : kNaN), Cell::percent(r ? r->p5 : kNaN), Cell::percent(r ? r->p95 : kNaN)});
+    t.add_row({Cell::integer(static_cast<long long>(k)),
+               Cell::percent(opt ? opt->eval.value : kNaN),
+               Cell::str(rule ? rule->label : "\u2013"),
+               Cell::percent(rule ? rule->eval.value : kNaN), Cell::percent(r ? r->median : kNaN),
+               Cell::percent(r ? r->p5 : kNaN), Cell::percent(r ? r->p95 : kNaN)});
   }
   return t;
 }
@@ -197,14 +237,16 @@ std::optional<Table> random_table(const ReportData& d) {
   Table t;
   t.id = "random_layouts";
   t.title = "Random sensor placements";
-  t.caption = fmt::format("Distribution of the {} of the volume error over random layouts (uniform in area over the "
-                          "lid, seeded) per sensor count.", aggregate_label(d.aggregate));
-  t.columns = {{"k", "", ""}, {"draws", "", ""}, {"min", "%", ""}, {"P5", "%", ""}, {"median", "%", ""},
-               {"P95", "%", ""}, {"max", "%", ""}};
+  t.caption = fmt::format(
+      "Distribution of the {} of the volume error over random layouts (uniform in area over the "
+      "lid, seeded) per sensor count.",
+      aggregate_label(d.aggregate));
+  t.columns = {{"k", "", ""},       {"draws", "", ""}, {"min", "%", ""}, {"P5", "%", ""},
+               {"median", "%", ""}, {"P95", "%", ""},  {"max", "%", ""}};
   for (const auto& r : d.random) {
     t.add_row({Cell::integer(r.sensors), Cell::integer(static_cast<long long>(r.values.size())),
-               Cell::percent(r.values.front()), Cell::percent(r.p5), Cell::percent(r.median), Cell::percent(r.p95),
-               Cell::percent(r.values.back())});
+               Cell::percent(r.values.front()), Cell::percent(r.p5), Cell::percent(r.median),
+               Cell::percent(r.p95), Cell::percent(r.values.back())});
   }
   return t;
 }
@@ -217,18 +259,25 @@ std::optional<Table> train_test_table(const ReportData& d) {
   Table t;
   t.id = "train_test";
   t.title = "Training against held-out error";
-  t.caption = fmt::format("The errors layouts.json records for each of its layouts on the runs it was tuned on "
-                          "({} snapshots) and on held-out runs ({} snapshots), objective {}, estimator {}; and this "
-                          "report's evaluation on its own inputs.",
-                          d.file->train_snapshots, d.file->test_snapshots, d.file->objective, d.file->estimator);
-  t.columns = {{"layout", "", ""}, {"k", "", ""}, {"objective", "%", "training"}, {"max |e|", "%", "training"},
-               {"objective", "%", "held out"}, {"max |e|", "%", "held out"}, {"objective", "%", "this report"}};
+  t.caption = fmt::format(
+      "The errors layouts.json records for each of its layouts on the runs it was tuned on "
+      "({} snapshots) and on held-out runs ({} snapshots), objective {}, estimator {}; and this "
+      "report's evaluation on its own inputs.",
+      d.file->train_snapshots, d.file->test_snapshots, d.file->objective, d.file->estimator);
+  t.columns = {{"layout", "", ""},
+               {"k", "", ""},
+               {"objective", "%", "training"},
+               {"max |e|", "%", "training"},
+               {"objective", "%", "held out"},
+               {"max |e|", "%", "held out"},
+               {"objective", "%", "this report"}};
   for (const LayoutResult* o : opt) {
     t.add_row({Cell::str(o->label), Cell::integer(static_cast<long long>(o->layout.size())),
                Cell::percent(o->file_train ? o->file_train->value : kNaN),
                Cell::percent(o->file_train ? o->file_train->max_abs : kNaN),
                Cell::percent(o->file_test ? o->file_test->value : kNaN),
-               Cell::percent(o->file_test ? o->file_test->max_abs : kNaN), Cell::percent(o->eval.value)});
+               Cell::percent(o->file_test ? o->file_test->max_abs : kNaN),
+               Cell::percent(o->eval.value)});
   }
   return t;
 }
@@ -237,16 +286,18 @@ Table positions_table(const ReportData& d) {
   Table t;
   t.id = "positions";
   t.title = "Sensor positions";
-  t.caption = "Where every sensor of every layout hangs: polar position about the silo axis (theta from +x towards "
-              "+y) and Cartesian x, y in the silo frame, axis at the origin.";
-  t.columns = {{"layout", "", ""}, {"sensor", "", ""}, {"r", "m", ""}, {"r/R", "", ""}, {"theta", "deg", ""},
-               {"x", "m", ""}, {"y", "m", ""}};
+  t.caption =
+      "Where every sensor of every layout hangs: polar position about the silo axis (theta from +x "
+      "towards "
+      "+y) and Cartesian x, y in the silo frame, axis at the origin.";
+  t.columns = {{"layout", "", ""},   {"sensor", "", ""}, {"r", "m", ""}, {"r/R", "", ""},
+               {"theta", "deg", ""}, {"x", "m", ""},     {"y", "m", ""}};
   for (const auto& l : d.layouts) {
     for (std::size_t i = 0; i < l.layout.size(); ++i) {
       const auto& p = l.layout.sensors[i];
-      t.add_row({Cell::str(l.label), Cell::integer(static_cast<long long>(i + 1)), Cell::num(p.r_m, 3),
-                 Cell::num(p.r_over_radius(l.layout.silo_radius_m), 3), Cell::num(degrees(p.theta_rad), 1),
-                 Cell::num(p.x_m(), 3), Cell::num(p.y_m(), 3)});
+      t.add_row({Cell::str(l.label), Cell::integer(static_cast<long long>(i + 1)),
+                 Cell::num(p.r_m, 3), Cell::num(p.r_over_radius(l.layout.silo_radius_m), 3),
+                 Cell::num(degrees(p.theta_rad), 1), Cell::num(p.x_m(), 3), Cell::num(p.y_m(), 3)});
     }
   }
   return t;

@@ -11,7 +11,8 @@ namespace silosense::report {
 Table scenario_table(const ReportData& d);
 // The thesis' Tables 6.1/6.6: the level at each of the 18 lid points per snapshot, then the
 // average and standard deviation of the levels and the estimated against the reference volume.
-Table levels_table(const ReportData& d, const ScenarioData& s, std::size_t index, std::size_t max_columns);
+Table levels_table(const ReportData& d, const ScenarioData& s, std::size_t index,
+                   std::size_t max_columns);
 // Estimated against reference volume per snapshot for the thesis' layouts and the optimal ones.
 Table volume_table(const ReportData& d, const ScenarioData& s, std::size_t index);
 Table layout_error_table(const ReportData& d);

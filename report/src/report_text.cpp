@@ -62,9 +62,9 @@ std::string positions_text(const optimize::Layout& l) {
 
 SummaryText summary_text(const ReportData& d) {
   SummaryText out;
-  // Candidates: the optimal layouts and the rules of thumb up to the optimizer's largest k (3 without
-  // one); random draws are luck, not advice. Per k the best candidate; then the fewest sensors
-  // within 1 percentage point of the best: past that knee another sensor buys little.
+  // Candidates: the optimal layouts and the rules of thumb up to the optimizer's largest k (3
+  // without one); random draws are luck, not advice. Per k the best candidate; then the fewest
+  // sensors within 1 percentage point of the best: past that knee another sensor buys little.
   const auto opt = d.optimal();
   const bool from_optimizer = !opt.empty();
   std::size_t k_max = 3;
@@ -80,7 +80,8 @@ SummaryText summary_text(const ReportData& d) {
   for (const LayoutResult* l : pool) {
     if (l->eval.value > best + 0.01) continue;
     if (!rec || l->layout.size() < rec->layout.size() ||
-        (l->layout.size() == rec->layout.size() && l->eval.value < rec->eval.value)) rec = l;
+        (l->layout.size() == rec->layout.size() && l->eval.value < rec->eval.value))
+      rec = l;
   }
   // Among equals with that many sensors, the lowest error.
   for (const LayoutResult* l : pool)
@@ -92,11 +93,13 @@ SummaryText summary_text(const ReportData& d) {
   const LayoutResult* eighteen = d.find("thesis-18");
   const std::size_t k = rec->layout.size();
   const bool is_max = d.aggregate == "max";
-  const std::string err = is_max ? fmt::format("the inventory error stays below {}", pct(rec->eval.value))
-                                 : fmt::format("the {} of the inventory error is {}", aggregate_label(d.aggregate),
-                                               pct(rec->eval.value));
+  const std::string err =
+      is_max ? fmt::format("the inventory error stays below {}", pct(rec->eval.value))
+             : fmt::format("the {} of the inventory error is {}", aggregate_label(d.aggregate),
+                           pct(rec->eval.value));
   out.headline = fmt::format(
-      "With {} sensor{} at {}, {} over {} ({} snapshots); the 1/6 D rule gives {} with one sensor and {} with "
+      "With {} sensor{} at {}, {} over {} ({} snapshots); the 1/6 D rule gives {} with one sensor "
+      "and {} with "
       "the opposite pair.",
       k, k == 1 ? "" : "s", positions_text(rec->layout), err, join_and(names), d.snapshot_count(),
       pct(single->eval.value), pct(pair->eval.value));
@@ -106,22 +109,30 @@ SummaryText summary_text(const ReportData& d) {
   out.one_sixth_d_error = single->eval.value;
 
   out.points.push_back(fmt::format(
-      "**Install {} sensor{}** ({}) at {}. Of the optimal layouts{} and the rules of thumb with up to {} sensors, "
+      "**Install {} sensor{}** ({}) at {}. Of the optimal layouts{} and the rules of thumb with up "
+      "to {} sensors, "
       "this is the fewest sensors whose error is within 1 percentage point of the best of them.",
       k, k == 1 ? "" : "s", rec->label, positions_text(rec->layout),
-      from_optimizer ? " (layouts.json)" : " (none given: run `silosense optimize` and pass --layouts)", k_max));
+      from_optimizer ? " (layouts.json)"
+                     : " (none given: run `silosense optimize` and pass --layouts)",
+      k_max));
   if (from_optimizer) {
     std::vector<std::string> parts;
-    for (const LayoutResult* o : opt) parts.push_back(fmt::format("{} sensor{} {}", o->layout.size(), o->layout.size() == 1 ? "" : "s", pct(o->eval.value)));
-    out.points.push_back(fmt::format("**Optimal layouts** of layouts.json on these runs: {}{}.", join_and(parts),
-                                     rec->group == "optimal" ? "" : " — on these runs a rule of thumb does as well or better"));
+    for (const LayoutResult* o : opt)
+      parts.push_back(fmt::format("{} sensor{} {}", o->layout.size(),
+                                  o->layout.size() == 1 ? "" : "s", pct(o->eval.value)));
+    out.points.push_back(fmt::format(
+        "**Optimal layouts** of layouts.json on these runs: {}{}.", join_and(parts),
+        rec->group == "optimal" ? "" : " — on these runs a rule of thumb does as well or better"));
   }
   std::vector<std::string> per;
   for (const auto& s : d.scenarios) {
     const optimize::ErrorStats st = scenario_stats(d, *rec, s);
-    per.push_back(fmt::format("{}: max {}, mean {}, bias {:+.2f} %", s.name, pct(st.max_abs), pct(st.mean_abs), 100 * st.bias));
+    per.push_back(fmt::format("{}: max {}, mean {}, bias {:+.2f} %", s.name, pct(st.max_abs),
+                              pct(st.mean_abs), 100 * st.bias));
   }
-  out.points.push_back(fmt::format("**Expected error per discharge** with that layout: {}.", join_and(per)));
+  out.points.push_back(
+      fmt::format("**Expected error per discharge** with that layout: {}.", join_and(per)));
   double v_max = 0.0, rho = kNaN;
   for (const auto& s : d.scenarios) {
     for (const auto& f : s.fields) v_max = std::max(v_max, f.reference_volume_m3);
@@ -131,28 +142,36 @@ SummaryText summary_text(const ReportData& d) {
   out.points.push_back(fmt::format(
       "**In stock terms**: at the fullest snapshot ({:.3f} m^3) a {} error is {:.3f} m^3{}.", v_max,
       pct(rec->eval.current.max_abs), dv,
-      std::isfinite(rho) ? fmt::format(", about {:.0f} kg of grain at the settled bulk density {:.0f} kg/m^3", dv * rho, rho) : ""));
-  out.points.push_back(fmt::format(
-      "**Rules of thumb** on the same snapshots: 1/6 D single sensor {}, 1/6 D pair {}, the thesis' 18 points {}.",
-      pct(single->eval.value), pct(pair->eval.value), pct(eighteen->eval.value)));
+      std::isfinite(rho)
+          ? fmt::format(", about {:.0f} kg of grain at the settled bulk density {:.0f} kg/m^3",
+                        dv * rho, rho)
+          : ""));
+  out.points.push_back(
+      fmt::format("**Rules of thumb** on the same snapshots: 1/6 D single sensor {}, 1/6 D pair "
+                  "{}, the thesis' 18 points {}.",
+                  pct(single->eval.value), pct(pair->eval.value), pct(eighteen->eval.value)));
   for (const auto& r : d.random) {
     if (r.sensors != static_cast<int>(k)) continue;
-    out.points.push_back(fmt::format(
-        "**Placement matters**: {} sensor{} hung at random give a median error of {} (5 % of placements below "
-        "{}, 5 % above {}, over {} draws).",
-        k, k == 1 ? "" : "s", pct(r.median), pct(r.p5), pct(r.p95), r.values.size()));
+    out.points.push_back(
+        fmt::format("**Placement matters**: {} sensor{} hung at random give a median error of {} "
+                    "(5 % of placements below "
+                    "{}, 5 % above {}, over {} draws).",
+                    k, k == 1 ? "" : "s", pct(r.median), pct(r.p5), pct(r.p95), r.values.size()));
   }
   if (rec->file_test && rec->file_train) {
     const bool overfit = rec->file_test->value > 1.5 * rec->file_train->value + 0.005;
-    out.points.push_back(fmt::format(
-        "**Held-out check** (layouts.json): {} on the training runs, {} on runs the optimizer did not see{}.",
-        pct(rec->file_train->value), pct(rec->file_test->value),
-        overfit ? " — clearly worse, so treat the position as tuned to the training snapshots and re-check on "
-                  "more discharges before installing"
-                : ", so the layout carries over to new discharges"));
+    out.points.push_back(
+        fmt::format("**Held-out check** (layouts.json): {} on the training runs, {} on runs the "
+                    "optimizer did not see{}.",
+                    pct(rec->file_train->value), pct(rec->file_test->value),
+                    overfit ? " — clearly worse, so treat the position as tuned to the training "
+                              "snapshots and re-check on "
+                              "more discharges before installing"
+                            : ", so the layout carries over to new discharges"));
   }
   out.points.push_back(fmt::format(
-      "Measure: {} of the estimated against the reference volume, relative to the volume in the silo at each "
+      "Measure: {} of the estimated against the reference volume, relative to the volume in the "
+      "silo at each "
       "snapshot (snapshots below 0.1 % of capacity left out), estimator {}, sensor model {}.",
       aggregate_label(d.aggregate), estimator_label(d.estimator), rec->layout.sensor_model));
   return out;

@@ -61,11 +61,20 @@ std::string html_escape(const std::string& s) {
   out.reserve(s.size());
   for (char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -82,7 +91,8 @@ std::string Table::to_csv() const {
     for (std::size_t c = 0; c < row.size(); ++c) {
       const Cell& cell = row[c];
       if (c) out += ',';
-      out += cell.value ? csv_number(*cell.value) : csv_field(cell.text == "\u2013" ? "" : cell.text);
+      out +=
+          cell.value ? csv_number(*cell.value) : csv_field(cell.text == "\u2013" ? "" : cell.text);
     }
     out += "\n";
   }
@@ -92,18 +102,25 @@ std::string Table::to_csv() const {
 std::string Table::to_json() const {
   using Json = nlohmann::ordered_json;
   Json cols = Json::array();
-  for (const Column& c : columns) cols.push_back({{"name", c.name}, {"unit", c.unit}, {"group", c.group}});
+  for (const Column& c : columns)
+    cols.push_back({{"name", c.name}, {"unit", c.unit}, {"group", c.group}});
   Json body = Json::array();
   for (const auto& row : rows) {
     Json r = Json::array();
     for (const Cell& cell : row) {
-      if (cell.value) r.push_back(*cell.value);
-      else if (cell.text == "\u2013") r.push_back(nullptr);
-      else r.push_back(cell.text);
+      if (cell.value)
+        r.push_back(*cell.value);
+      else if (cell.text == "\u2013")
+        r.push_back(nullptr);
+      else
+        r.push_back(cell.text);
     }
     body.push_back(std::move(r));
   }
-  return io::json_text(Json{{"id", id}, {"title", title}, {"caption", caption}, {"columns", std::move(cols)},
+  return io::json_text(Json{{"id", id},
+                            {"title", title},
+                            {"caption", caption},
+                            {"columns", std::move(cols)},
                             {"rows", std::move(body)}});
 }
 
@@ -123,11 +140,13 @@ std::string Table::to_markdown() const {
 
 std::string Table::to_html() const {
   // The caption sits outside the scrolling box, so a wide table scrolls without hiding it.
-  std::string out = fmt::format("<div class=\"table-wrap\" id=\"tab-{}\"><div class=\"tcap\"><b>{}.</b> {}</div>\n"
-                                "<div class=\"scroll\"><table>\n<thead>",
-                                html_escape(id), html_escape(title), html_escape(caption));
+  std::string out = fmt::format(
+      "<div class=\"table-wrap\" id=\"tab-{}\"><div class=\"tcap\"><b>{}.</b> {}</div>\n"
+      "<div class=\"scroll\"><table>\n<thead>",
+      html_escape(id), html_escape(title), html_escape(caption));
   auto name_unit = [](const Column& c) {
-    return html_escape(c.name) + (c.unit.empty() ? "" : " <span class=\"unit\">[" + html_escape(c.unit) + "]</span>");
+    return html_escape(c.name) +
+           (c.unit.empty() ? "" : " <span class=\"unit\">[" + html_escape(c.unit) + "]</span>");
   };
   if (has_groups(columns)) {
     // Two header rows: the group spans its columns, ungrouped columns span both rows.
@@ -139,8 +158,10 @@ std::string Table::to_html() const {
         continue;
       }
       std::size_t e = c;
-      while (e < columns.size() && columns[e].group == columns[c].group) bottom += "<th>" + name_unit(columns[e++]) + "</th>";
-      top += fmt::format("<th colspan=\"{}\" class=\"group\">{}</th>", e - c, html_escape(columns[c].group));
+      while (e < columns.size() && columns[e].group == columns[c].group)
+        bottom += "<th>" + name_unit(columns[e++]) + "</th>";
+      top += fmt::format("<th colspan=\"{}\" class=\"group\">{}</th>", e - c,
+                         html_escape(columns[c].group));
       c = e;
     }
     out += top + "</tr>\n" + bottom + "</tr>";

@@ -27,7 +27,7 @@ struct Column {
 };
 
 struct Table {
-  std::string id;       // file stem: tables/<id>.csv and .json
+  std::string id;  // file stem: tables/<id>.csv and .json
   std::string title;
   std::string caption;  // one or two sentences: what the rows are and how to read them
   std::vector<Column> columns;

@@ -13,7 +13,7 @@ namespace silosense::scenario {
 // Pluviation: grains rained from a slab at the top of the silo (or from a spout), a batch each
 // time the previous batch has fallen out of the slab, until the count is reached.
 dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSpec>& walls,
-                       SiloRunSummary& summary, Rng& rng, Reporter& rep) {
+                            SiloRunSummary& summary, Rng& rng, Reporter& rep) {
   const FillSpec& f = s.silo.fill;
   const auto& g = s.silo.geometry;
   double scale = 1.0;
@@ -39,7 +39,8 @@ dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSp
   const double fall_speed = 1.0;  // initial downward speed of a batch [m/s]
   double batch_interval = (slab_top - slab_bottom) / fall_speed;
   if (f.rain_rate_kg_s > 0.0) {
-    const double slab_mass = 0.25 * rho * std::numbers::pi * spout * spout * (slab_top - slab_bottom);
+    const double slab_mass =
+        0.25 * rho * std::numbers::pi * spout * spout * (slab_top - slab_bottom);
     batch_interval = std::max(batch_interval, slab_mass / f.rain_rate_kg_s);
   }
   // Radii still to place, in drawing order; a grain that finds no room waits for the next batch.
@@ -66,8 +67,10 @@ dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSp
     std::vector<double> left;
     std::size_t k = 0;
     for (double r : batch) {
-      if (k < placed.size() && placed[k].radius == r) ++k;
-      else left.push_back(r);
+      if (k < placed.size() && placed[k].radius == r)
+        ++k;
+      else
+        left.push_back(r);
     }
     pending.insert(pending.end(), left.rbegin(), left.rend());
     auto particles = to_particles(placed, f.material, created);
@@ -89,13 +92,14 @@ dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSp
       }
     }
     advance_counted(*e, batch_interval, rep);
-    rep.maybe(*e, SiloPhase::kFill, static_cast<double>(created),
-              static_cast<double>(radii.size()), 0.0);
+    rep.maybe(*e, SiloPhase::kFill, static_cast<double>(created), static_cast<double>(radii.size()),
+              0.0);
   }
   if (!e)
-    throw io::InputError(fmt::format("{}: pluviation placed no grain; check fill.spout_radius "
-                                     "and the radii against the silo",
-                                     s.name));
+    throw io::InputError(
+        fmt::format("{}: pluviation placed no grain; check fill.spout_radius "
+                    "and the radii against the silo",
+                    s.name));
   summary.particles_generated = e->particle_count();
   summary.fill_time_s = e->time_s();
   return std::move(*e);

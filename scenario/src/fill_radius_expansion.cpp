@@ -12,7 +12,7 @@ namespace silosense::scenario {
 // random, then grown in stages m = ((1 - n) / (1 - n0))^(1/3) with gravity and friction off, each
 // stage cycled until the overlaps relax.
 dem::Engine fill_radius_expansion(const SiloScenario& s, const std::vector<dem::WallSpec>& walls,
-                             SiloRunSummary& summary, Rng& rng, Reporter& rep) {
+                                  SiloRunSummary& summary, Rng& rng, Reporter& rep) {
   const FillSpec& f = s.silo.fill;
   const double R = s.silo.geometry.radius_m;
   double scale = 1.0;
@@ -20,9 +20,8 @@ dem::Engine fill_radius_expansion(const SiloScenario& s, const std::vector<dem::
   summary.radius_scale = scale;
   std::vector<double> start_radii(radii);
   for (auto& r : start_radii) r /= f.initial_multiplier;
-  auto spheres = place_random_in_cylinder(R, s.silo.geometry.floor_z_m,
-                                          s.silo.geometry.floor_z_m + f.height_m, start_radii, {},
-                                          rng);
+  auto spheres = place_random_in_cylinder(
+      R, s.silo.geometry.floor_z_m, s.silo.geometry.floor_z_m + f.height_m, start_radii, {}, rng);
   if (spheres.size() < radii.size())
     throw io::InputError(fmt::format(
         "{}: only {} of {} grains fit into the fill region at radius / initial_multiplier; raise "
@@ -37,8 +36,8 @@ dem::Engine fill_radius_expansion(const SiloScenario& s, const std::vector<dem::
   spec.run.local_damping = 0.7;
   spec.run.max_overlap_ratio = 0.5;
   const double growth_per_stage = 1.05;
-  const int stages = static_cast<int>(std::ceil(std::log(f.initial_multiplier) /
-                                                std::log(growth_per_stage)));
+  const int stages =
+      static_cast<int>(std::ceil(std::log(f.initial_multiplier) / std::log(growth_per_stage)));
   double factor = 1.0;
   for (int k = 1; k <= std::max(stages, 1); ++k) {
     const double next = std::min(f.initial_multiplier, std::pow(growth_per_stage, k));

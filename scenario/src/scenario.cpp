@@ -26,18 +26,20 @@ dem::RunSettings read_run_settings(io::TableReader& root) {
   if (auto dt = run->number_or_word("time_step_s", Range::positive(), {"auto"});
       dt && std::holds_alternative<double>(*dt))
     r.time_step_s = std::get<double>(*dt);
-  r.time_step_safety = run->number("time_step_safety", r.time_step_safety, Range{0.0, 1.0, true, false});
+  r.time_step_safety =
+      run->number("time_step_safety", r.time_step_safety, Range{0.0, 1.0, true, false});
   r.output_every_s = run->number("output_every_s", 0.0, Range::non_negative(), "s");
   if (auto g = run->vec3("gravity")) r.gravity = to_vec(*g);
   r.threads = static_cast<int>(run->integer("threads", 0, 0, 1024));
   r.contact_model = run->choice("contact_model", r.contact_model, dem::contact_model_names());
   r.model_options.normal_tension = run->boolean("normal_tension", false);
   r.local_damping = run->number("local_damping", 0.0, Range::half_open(0.0, 1.0));
-  r.neighbor_skin_ratio = run->number("neighbor_skin_ratio", r.neighbor_skin_ratio,
-                                      Range::positive());
+  r.neighbor_skin_ratio =
+      run->number("neighbor_skin_ratio", r.neighbor_skin_ratio, Range::positive());
   r.resort_every_rebuilds =
       static_cast<int>(run->integer("resort_every_rebuilds", r.resort_every_rebuilds, 0, 1 << 20));
-  r.max_overlap_ratio = run->number("max_overlap_ratio", r.max_overlap_ratio, Range::open(0.0, 1.0));
+  r.max_overlap_ratio =
+      run->number("max_overlap_ratio", r.max_overlap_ratio, Range::open(0.0, 1.0));
   r.energy_growth_limit =
       run->number("energy_growth_limit", r.energy_growth_limit, Range::positive());
   r.guard_every_steps = static_cast<int>(run->integer("guard_every_steps", 100, 1, 1 << 30));
@@ -140,9 +142,10 @@ Scenario parse_scenario(const std::string& text, const std::string& path) {
   s.system.walls = read_walls(root);
   root.finish();
   if (s.system.particles.empty() && problems.empty())
-    problems.add(fmt::format("{}: no [[particle]] given; a generic scenario lists its particles "
-                             "(a silo scenario has a [silo] table instead)",
-                             path));
+    problems.add(
+        fmt::format("{}: no [[particle]] given; a generic scenario lists its particles "
+                    "(a silo scenario has a [silo] table instead)",
+                    path));
   if (!root.has("run") && problems.empty())
     problems.add(fmt::format("{}: missing table [run] with duration_s", path));
   problems.throw_if_any();
@@ -196,8 +199,7 @@ ScenarioRunSummary run_scenario(const Scenario& s, io::SnapshotWriter& writer, i
   }
   writer.flush();
   out.steps = e.step_index();
-  out.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

@@ -110,9 +110,10 @@ SiloDriverState load_driver_state(const io::Checkpoint& c, std::size_t gates) {
   const auto phase = c.integer("silo.phase");
   if (phase != static_cast<std::int64_t>(SiloPhase::kSettle) &&
       phase != static_cast<std::int64_t>(SiloPhase::kDischarge))
-    throw io::InputError(fmt::format("{}: checkpoint phase {} is not settling or discharge; the "
-                                     "file is damaged",
-                                     c.source, phase));
+    throw io::InputError(
+        fmt::format("{}: checkpoint phase {} is not settling or discharge; the "
+                    "file is damaged",
+                    c.source, phase));
   st.phase = static_cast<SiloPhase>(phase);
   const auto& rng = c.ints_of("silo.rng_state", 4);
   for (std::size_t k = 0; k < 4; ++k) st.rng[k] = static_cast<std::uint64_t>(rng[k]);

@@ -103,9 +103,9 @@ const dem::Material& find_material(const dem::SystemSpec& spec, const std::strin
 }
 
 std::vector<double> draw_radii(const FillSpec& f, double R, double& scale, Rng& rng) {
-  std::size_t n = f.particles > 0 ? static_cast<std::size_t>(f.particles)
-                                  : grains_for_fill(R, f.height_m, f.porosity, f.radius_min_m,
-                                                    f.radius_max_m);
+  std::size_t n = f.particles > 0
+                      ? static_cast<std::size_t>(f.particles)
+                      : grains_for_fill(R, f.height_m, f.porosity, f.radius_min_m, f.radius_max_m);
   std::vector<double> radii(n);
   for (auto& r : radii) r = rng.uniform(f.radius_min_m, f.radius_max_m);
   scale = 1.0;
@@ -128,7 +128,7 @@ dem::SystemSpec phase_spec(const SiloScenario& s, const std::vector<dem::WallSpe
 }
 
 std::vector<dem::ParticleSpec> to_particles(const std::vector<PlacedSphere>& spheres,
-                                       const std::string& material, std::int64_t first_id) {
+                                            const std::string& material, std::int64_t first_id) {
   std::vector<dem::ParticleSpec> out;
   out.reserve(spheres.size());
   for (std::size_t i = 0; i < spheres.size(); ++i) {

@@ -19,8 +19,8 @@ class Reporter {
     wall_before_ = wall_s;
     particle_steps_ = particle_steps;
   }
-  void maybe(const dem::Engine& e, SiloPhase phase, double phase_time, double limit, double fraction,
-             bool force = false) {
+  void maybe(const dem::Engine& e, SiloPhase phase, double phase_time, double limit,
+             double fraction, bool force = false) {
     if (!options_.progress) return;
     const auto now = Clock::now();
     if (!force && std::chrono::duration<double>(now - last_).count() < options_.progress_every_s)

@@ -11,8 +11,8 @@
 #include "random.h"
 #include "silo_driver_state.h"
 #include "silo_fill.h"
-#include "silosense/io/checkpoint_file.h"
 #include "silosense/dem/engine.h"
+#include "silosense/io/checkpoint_file.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/io/version.h"
@@ -21,11 +21,16 @@ namespace silosense::scenario {
 
 const char* to_string(DischargeEnd end) {
   switch (end) {
-    case DischargeEnd::kEmptied: return "emptied";
-    case DischargeEnd::kStopFraction: return "stop fraction reached";
-    case DischargeEnd::kMaxTime: return "maximum time reached";
-    case DischargeEnd::kJammed: return "jammed";
-    case DischargeEnd::kStalled: return "flow stopped (residual heap)";
+    case DischargeEnd::kEmptied:
+      return "emptied";
+    case DischargeEnd::kStopFraction:
+      return "stop fraction reached";
+    case DischargeEnd::kMaxTime:
+      return "maximum time reached";
+    case DischargeEnd::kJammed:
+      return "jammed";
+    case DischargeEnd::kStalled:
+      return "flow stopped (residual heap)";
   }
   return "unknown";
 }
@@ -121,7 +126,6 @@ bool material_over_gates(const dem::Engine& e, const io::SiloGeometry& g) {
 
 }  // namespace
 
-
 namespace {
 
 // One silo run, resumable: the fill makes the engine, then settle() and discharge() advance in
@@ -129,7 +133,11 @@ namespace {
 class SiloDriver {
  public:
   SiloDriver(const SiloScenario& s, io::SnapshotWriter& w, const SiloRunOptions& o)
-      : s_(s), writer_(w), options_(o), rep_(o), rng_(s.silo.fill.seed),
+      : s_(s),
+        writer_(w),
+        options_(o),
+        rep_(o),
+        rng_(s.silo.fill.seed),
         walls_(silo_walls(s, s.silo.geometry.floor_z_m + s.silo.geometry.height_m +
                                  4.0 * s.silo.fill.radius_max_m)),
         last_checkpoint_(Clock::now()) {}
@@ -139,8 +147,8 @@ class SiloDriver {
       resume(*options_.resume);
     } else {
       dem::Engine e = s_.silo.fill.method == FillSpec::Method::kPluviation
-                     ? fill_pluviation(s_, walls_, st_.summary, rng_, rep_)
-                     : fill_radius_expansion(s_, walls_, st_.summary, rng_, rep_);
+                          ? fill_pluviation(s_, walls_, st_.summary, rng_, rep_)
+                          : fill_radius_expansion(s_, walls_, st_.summary, rng_, rep_);
       e_.emplace(std::move(e));
       st_.phase = SiloPhase::kSettle;
       st_.t_settle0 = e_->time_s();
@@ -222,8 +230,8 @@ class SiloDriver {
       st_.settle_history.push_back(e.history_sample());
       const double ke_per = e.energy().kinetic_j / std::max<std::size_t>(1, e.particle_count());
       const bool mr_ok = e.mechanical_ratio() <= sp.mechanical_ratio;
-      const bool ke_ok = sp.kinetic_energy_per_particle_j > 0.0 &&
-                         ke_per <= sp.kinetic_energy_per_particle_j;
+      const bool ke_ok =
+          sp.kinetic_energy_per_particle_j > 0.0 && ke_per <= sp.kinetic_energy_per_particle_j;
       rep_.maybe(e, SiloPhase::kSettle, e.time_s() - st_.t_settle0, sp.max_time_s, 0.0);
       // Early in the fall the ratio is meaningless (no contacts yet): require some time first.
       if ((mr_ok || ke_ok) && e.time_s() - st_.t_settle0 > 0.2) {
@@ -300,7 +308,8 @@ class SiloDriver {
       h.mass_inside_kg = e.total_mass_kg();
       writer_.append_history(h);
       bool snap = false;
-      while (st_.next_time < ds.snapshot_times_s.size() && t >= ds.snapshot_times_s[st_.next_time]) {
+      while (st_.next_time < ds.snapshot_times_s.size() &&
+             t >= ds.snapshot_times_s[st_.next_time]) {
         ++st_.next_time;
         snap = true;
       }

@@ -21,8 +21,8 @@ std::vector<std::array<double, 2>> gate_outline(const io::Gate& g, int circle_se
   if (g.shape == "circle") {
     for (int k = 0; k < circle_segments; ++k) {
       const double a = 2.0 * std::numbers::pi * k / circle_segments;
-      pts.push_back({g.center_x_m + g.radius_m * std::cos(a),
-                     g.center_y_m + g.radius_m * std::sin(a)});
+      pts.push_back(
+          {g.center_x_m + g.radius_m * std::cos(a), g.center_y_m + g.radius_m * std::sin(a)});
     }
     return pts;
   }
@@ -94,8 +94,8 @@ void check_material(io::TableReader& t, const char* key, const std::string& name
   for (const auto& m : materials) list += (list.empty() ? "" : ", ") + m;
   t.problem(key, fmt::format("material \"{}\" is not defined{}; define [material.{}] or use one "
                              "of: {}",
-                             name, near ? fmt::format(" (did you mean \"{}\"?)", *near) : "",
-                             name, list.empty() ? "(none defined)" : list));
+                             name, near ? fmt::format(" (did you mean \"{}\"?)", *near) : "", name,
+                             list.empty() ? "(none defined)" : list));
 }
 }  // namespace
 
@@ -129,8 +129,8 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
                                         g.name, far, R));
     for (std::size_t j = 0; j < spec.geometry.gates.size(); ++j)
       if (convex_overlap(gate_outline(g), gate_outline(spec.geometry.gates[j])))
-        gates[i].problem("r", fmt::format("gate \"{}\" overlaps gate \"{}\"; separate them",
-                                          g.name, spec.geometry.gates[j].name));
+        gates[i].problem("r", fmt::format("gate \"{}\" overlaps gate \"{}\"; separate them", g.name,
+                                          spec.geometry.gates[j].name));
     spec.geometry.gates.push_back(g);
   }
   if (gates.empty() && !root.has("gate"))
@@ -141,10 +141,10 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
     root.problem("fill", "missing table [fill] (method, material, height, radii)");
   } else {
     FillSpec& f = spec.fill;
-    const auto method = fill->choice("method", "radius_expansion",
-                                     {"radius_expansion", "pluviation"});
-    f.method = method == "pluviation" ? FillSpec::Method::kPluviation
-                                      : FillSpec::Method::kRadiusExpansion;
+    const auto method =
+        fill->choice("method", "radius_expansion", {"radius_expansion", "pluviation"});
+    f.method =
+        method == "pluviation" ? FillSpec::Method::kPluviation : FillSpec::Method::kRadiusExpansion;
     f.material = fill->string("material", "");
     if (f.material.empty())
       fill->problem("material", "missing; name the [material.NAME] of the grains");
@@ -182,11 +182,10 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
     DischargeSpec& ds = spec.discharge;
     ds.max_time_s = d->number("max_time_s", 30.0, Range::positive(), "s");
     ds.snapshot_every_s = d->number("snapshot_every_s", 0.0, Range::non_negative(), "s");
-    ds.snapshot_times_s = d->numbers("snapshot_times_s", Range::non_negative()).value_or(
-        std::vector<double>{});
-    ds.snapshot_mass_fractions =
-        d->numbers("snapshot_mass_fractions", Range::half_open(0.0, 1.0)).value_or(
-            std::vector<double>{});
+    ds.snapshot_times_s =
+        d->numbers("snapshot_times_s", Range::non_negative()).value_or(std::vector<double>{});
+    ds.snapshot_mass_fractions = d->numbers("snapshot_mass_fractions", Range::half_open(0.0, 1.0))
+                                     .value_or(std::vector<double>{});
     std::sort(ds.snapshot_times_s.begin(), ds.snapshot_times_s.end());
     std::sort(ds.snapshot_mass_fractions.begin(), ds.snapshot_mass_fractions.end());
     ds.jam_time_s = d->number("jam_time_s", 1.0, Range::positive(), "s");
@@ -202,18 +201,22 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
   if (f.method == FillSpec::Method::kRadiusExpansion && f.particles > 0 && f.radius_max_m > 0.0) {
     const double target = (1.0 - f.porosity) * std::numbers::pi * spec.geometry.radius_m *
                           spec.geometry.radius_m * f.height_m;
-    const double drawn = static_cast<double>(f.particles) * mean_sphere_volume(f.radius_min_m, f.radius_max_m);
+    const double drawn =
+        static_cast<double>(f.particles) * mean_sphere_volume(f.radius_min_m, f.radius_max_m);
     if (target > 0.0 && drawn > 0.0) scale = std::cbrt(target / drawn);
   }
   const double d_max = 2.0 * f.radius_max_m * scale;
   for (const auto& g : spec.geometry.gates)
     if (d_max > 0.0 && gate_min_width_m(g) < 4.0 * d_max)
       spec.warnings.push_back(fmt::format(
-          "gate \"{}\" is {:.3g} m wide, {:.2g} diameters of the largest grain ({:.3g} m{}): expect "
-          "arching and a jammed discharge (free flow through a round hole needs about 4 diameters; a "
+          "gate \"{}\" is {:.3g} m wide, {:.2g} diameters of the largest grain ({:.3g} m{}): "
+          "expect "
+          "arching and a jammed discharge (free flow through a round hole needs about 4 diameters; "
+          "a "
           "slot may flow a little narrower)",
           g.name, gate_min_width_m(g), gate_min_width_m(g) / d_max, d_max,
-          scale != 1.0 ? fmt::format(", radius_max x {:.3g} from the radius expansion", scale) : ""));
+          scale != 1.0 ? fmt::format(", radius_max x {:.3g} from the radius expansion", scale)
+                       : ""));
   return spec;
 }
 

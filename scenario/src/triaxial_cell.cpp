@@ -29,7 +29,11 @@ double strain(double length, double length0) {
 class Cell {
  public:
   Cell(dem::Engine& e, const TriaxialLoading& l, double contact_stiffness)
-      : e_(e), l_(l), k_(contact_stiffness), bottom_(e.wall(kBottom)), top_(e.wall(kTop)),
+      : e_(e),
+        l_(l),
+        k_(contact_stiffness),
+        bottom_(e.wall(kBottom)),
+        top_(e.wall(kTop)),
         lateral_(e.wall(kLateral)) {}
 
   double length() const { return e_.wall_point(top_).z() - e_.wall_point(bottom_).z(); }
@@ -64,8 +68,8 @@ class Cell {
 
   void servo_axial() {
     const double r = radius();
-    const double per_platen = 0.5 * static_cast<double>(e_.wall_contact_count(top_) +
-                                                        e_.wall_contact_count(bottom_));
+    const double per_platen =
+        0.5 * static_cast<double>(e_.wall_contact_count(top_) + e_.wall_contact_count(bottom_));
     const double v = servo_speed(axial_stress(), kPi * r * r, per_platen);
     set_platens(v);
   }
@@ -94,9 +98,10 @@ auto* named_wall(Spec& spec, std::string_view name) {
 
 void check_cell(const dem::SystemSpec& spec, io::Problems& problems) {
   if (spec.walls.size() != 3)
-    problems.add(fmt::format("triaxial cell: {} walls given; need three: \"bottom\" and \"top\" "
-                             "platens and the \"lateral\" cylinder",
-                             spec.walls.size()));
+    problems.add(
+        fmt::format("triaxial cell: {} walls given; need three: \"bottom\" and \"top\" "
+                    "platens and the \"lateral\" cylinder",
+                    spec.walls.size()));
   const dem::WallSpec* bottom = named_wall(spec, kBottom);
   const dem::WallSpec* top = named_wall(spec, kTop);
   const dem::WallSpec* lateral = named_wall(spec, kLateral);
@@ -111,8 +116,9 @@ void check_cell(const dem::SystemSpec& spec, io::Problems& problems) {
   if (spec.particles.empty()) problems.add("triaxial cell: no particles");
   for (const auto& p : spec.particles)
     if (p.material != spec.particles.front().material) {
-      problems.add("triaxial cell: all particles must share one material (the servo gain uses "
-                   "its stiffness)");
+      problems.add(
+          "triaxial cell: all particles must share one material (the servo gain uses "
+          "its stiffness)");
       break;
     }
 }
@@ -191,7 +197,8 @@ dem::SystemSpec continued(const dem::SystemSpec& spec, const dem::Engine& e) {
     out.particles[i].material = material;
     out.particles[i].id = f.id[i];
   }
-  std::get<dem::PlaneWall>(named_wall(out, kBottom)->geometry).point = e.wall_point(e.wall(kBottom));
+  std::get<dem::PlaneWall>(named_wall(out, kBottom)->geometry).point =
+      e.wall_point(e.wall(kBottom));
   std::get<dem::PlaneWall>(named_wall(out, kTop)->geometry).point = e.wall_point(e.wall(kTop));
   std::get<dem::CylinderWall>(named_wall(out, kLateral)->geometry).radius =
       e.wall_radius(e.wall(kLateral));
@@ -293,7 +300,8 @@ TriaxialResult run_triaxial_cell(dem::SystemSpec spec, const TriaxialLoading& l,
     double sa = 0.0, sr = 0.0;
     int in_interval = 0;
     while ((target - ea) * dir > 0.0 && e.time_s() - t_seg < max_time) {
-      const double ramp = std::min(1.0, static_cast<double>(n + 1) / static_cast<double>(ramp_steps));
+      const double ramp =
+          std::min(1.0, static_cast<double>(n + 1) / static_cast<double>(ramp_steps));
       cell.set_platens(-dir * speed * ramp);
       cell.servo_lateral();
       e.step();
@@ -325,7 +333,8 @@ TriaxialResult run_triaxial_cell(dem::SystemSpec spec, const TriaxialLoading& l,
   for (const auto& s : r.samples) {
     r.peak_deviatoric_stress_pa = std::max(r.peak_deviatoric_stress_pa, s.deviatoric_stress_pa());
     if (sc > 0.0)
-      r.max_confining_error = std::max(r.max_confining_error, std::abs(s.radial_stress_pa - sc) / sc);
+      r.max_confining_error =
+          std::max(r.max_confining_error, std::abs(s.radial_stress_pa - sc) / sc);
   }
   std::string fit_note = "no unloading segment in strain_path: E and nu not measured";
   for (std::size_t seg = 1; seg < l.strain_path.size(); ++seg) {
@@ -338,8 +347,8 @@ TriaxialResult run_triaxial_cell(dem::SystemSpec spec, const TriaxialLoading& l,
                              1e-9 * r.young_modulus_pa, r.poisson_ratio, seg);
     }
     if (seg + 1 < l.strain_path.size() && l.strain_path[seg + 1] > l.strain_path[seg]) {
-      const auto reload = fit_samples(r.samples, static_cast<int>(seg + 1), -1e300,
-                                      l.strain_path[seg - 1], true);
+      const auto reload =
+          fit_samples(r.samples, static_cast<int>(seg + 1), -1e300, l.strain_path[seg - 1], true);
       if (reload.ok) r.young_modulus_reload_pa = reload.modulus;
     }
     break;
@@ -362,7 +371,8 @@ TriaxialResult run_triaxial_cell(dem::SystemSpec spec, const TriaxialLoading& l,
       "{} grains, {} at sigma_a = {:.4g} kPa, sigma_r = {:.4g} kPa after {:.3g} s (target {:.4g} "
       "kPa +/- {:.2g} %); {}; peak deviatoric stress {:.4g} kPa; confining stress within {:.3g} % "
       "during loading",
-      r.particles, r.consolidated ? "consolidated" : "NOT consolidated (raise consolidation_max_time)",
+      r.particles,
+      r.consolidated ? "consolidated" : "NOT consolidated (raise consolidation_max_time)",
       1e-3 * r.axial_stress_consolidated_pa, 1e-3 * r.radial_stress_consolidated_pa,
       r.consolidation_time_s, 1e-3 * sc, 100.0 * l.stress_tolerance, fit_note,
       1e-3 * r.peak_deviatoric_stress_pa, 100.0 * r.max_confining_error);

@@ -18,13 +18,15 @@ namespace {
 
 std::vector<dem::WallSpec> cell_walls(const TriaxialSampleSpec& m) {
   const double R = 0.5 * m.diameter_m, H = m.height_m;
-  return {{"bottom", dem::PlaneWall{dem::Vec3::Zero(), dem::Vec3::UnitZ()}, m.wall_material, std::nullopt},
-          {"top", dem::PlaneWall{dem::Vec3(0.0, 0.0, H), -dem::Vec3::UnitZ()}, m.wall_material, std::nullopt},
+  return {{"bottom", dem::PlaneWall{dem::Vec3::Zero(), dem::Vec3::UnitZ()}, m.wall_material,
+           std::nullopt},
+          {"top", dem::PlaneWall{dem::Vec3(0.0, 0.0, H), -dem::Vec3::UnitZ()}, m.wall_material,
+           std::nullopt},
           {"lateral", dem::CylinderWall{0.0, 0.0, R, -H, 2.0 * H}, m.wall_material, std::nullopt}};
 }
 
 std::vector<dem::ParticleSpec> to_particles(const std::vector<PlacedSphere>& spheres,
-                                       const std::string& material) {
+                                            const std::string& material) {
   std::vector<dem::ParticleSpec> out(spheres.size());
   for (std::size_t i = 0; i < spheres.size(); ++i) {
     out[i].position = spheres[i].position;
@@ -38,15 +40,14 @@ std::vector<dem::ParticleSpec> to_particles(const std::vector<PlacedSphere>& sph
 }  // namespace
 
 dem::SystemSpec make_triaxial_sample(const TriaxialScenario& s, const TriaxialOptions& options,
-                                double* radius_scale) {
+                                     double* radius_scale) {
   const auto start = std::chrono::steady_clock::now();
   const TriaxialSampleSpec& m = s.sample;
   const double R = 0.5 * m.diameter_m;
   Rng rng(m.seed);
-  const std::size_t n = m.particles > 0
-                            ? static_cast<std::size_t>(m.particles)
-                            : grains_for_fill(R, m.height_m, m.porosity, m.radius_min_m,
-                                              m.radius_max_m);
+  const std::size_t n =
+      m.particles > 0 ? static_cast<std::size_t>(m.particles)
+                      : grains_for_fill(R, m.height_m, m.porosity, m.radius_min_m, m.radius_max_m);
   // Final radii uniform in the range, scaled so that the count fills the sample at the target
   // porosity (PFC: mult = ((1 - n) / (1 - n0))^(1/3) over all radii).
   std::vector<double> radii(n);
@@ -55,10 +56,10 @@ dem::SystemSpec make_triaxial_sample(const TriaxialScenario& s, const TriaxialOp
     r = rng.uniform(m.radius_min_m, m.radius_max_m);
     solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
-  const double scale = m.particles > 0
-                           ? std::cbrt((1.0 - m.porosity) * std::numbers::pi * R * R * m.height_m /
-                                       solid)
-                           : 1.0;
+  const double scale =
+      m.particles > 0
+          ? std::cbrt((1.0 - m.porosity) * std::numbers::pi * R * R * m.height_m / solid)
+          : 1.0;
   std::vector<double> start_radii(radii);
   for (auto& r : start_radii) r *= scale / m.initial_multiplier;
   auto spheres = place_random_in_cylinder(R, 0.0, m.height_m, start_radii, {}, rng);
@@ -79,8 +80,8 @@ dem::SystemSpec make_triaxial_sample(const TriaxialScenario& s, const TriaxialOp
   grow.run.local_damping = 0.7;
   grow.run.max_overlap_ratio = 0.5;
   const double growth_per_stage = 1.05;
-  const int stages = std::max(1, static_cast<int>(std::ceil(std::log(m.initial_multiplier) /
-                                                            std::log(growth_per_stage))));
+  const int stages = std::max(
+      1, static_cast<int>(std::ceil(std::log(m.initial_multiplier) / std::log(growth_per_stage))));
   double factor = 1.0;
   for (int k = 1; k <= stages; ++k) {
     const double next = std::min(m.initial_multiplier, std::pow(growth_per_stage, k));
@@ -96,9 +97,9 @@ dem::SystemSpec make_triaxial_sample(const TriaxialScenario& s, const TriaxialOp
     const auto& ps = e.particles();
     for (std::size_t i = 0; i < ps.size(); ++i) spheres[i] = {ps.position[i], ps.radius[i]};
     if (options.progress)
-      options.progress({"fill", static_cast<double>(k) / stages,
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                            .count()});
+      options.progress(
+          {"fill", static_cast<double>(k) / stages,
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
   }
   spec.particles = to_particles(spheres, m.material);
   if (radius_scale) *radius_scale = scale;

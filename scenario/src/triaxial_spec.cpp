@@ -23,8 +23,9 @@ void check_material_name(io::TableReader& t, const char* key, const std::string&
     if (m.name == name) return;
   std::vector<std::string> names;
   for (const auto& m : materials) names.push_back(m.name);
-  t.problem(key, fmt::format("material \"{}\" is not defined; define [material.{}] or use one of: {}",
-                             name, name, fmt::join(names, ", ")));
+  t.problem(key,
+            fmt::format("material \"{}\" is not defined; define [material.{}] or use one of: {}",
+                        name, name, fmt::join(names, ", ")));
 }
 
 }  // namespace
@@ -62,27 +63,29 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
       t->problem("radius_min", fmt::format("radius_min {:g} m exceeds radius_max {:g} m",
                                            m.radius_min_m, m.radius_max_m));
     if (2.0 * m.radius_max_m * 4.0 > std::min(m.height_m, m.diameter_m))
-      t->problem("radius_max", fmt::format("radius_max {:g} m: the sample ({:g} m x {:g} m) must be "
-                                           "at least 4 grain diameters across; shrink the grains",
-                                           m.radius_max_m, m.diameter_m, m.height_m));
+      t->problem("radius_max",
+                 fmt::format("radius_max {:g} m: the sample ({:g} m x {:g} m) must be "
+                             "at least 4 grain diameters across; shrink the grains",
+                             m.radius_max_m, m.diameter_m, m.height_m));
     m.porosity = t->number("porosity", m.porosity, Range::open(0.26, 0.95));
-    m.initial_multiplier = t->number("initial_multiplier", m.initial_multiplier,
-                                     Range::closed(1.0, 4.0));
+    m.initial_multiplier =
+        t->number("initial_multiplier", m.initial_multiplier, Range::closed(1.0, 4.0));
     m.seed = static_cast<std::uint64_t>(t->integer("seed", 1, 0, INT64_MAX));
-    l.confining_stress_pa = t->number("confining_stress", l.confining_stress_pa,
-                                      Range::positive(), "Pa");
+    l.confining_stress_pa =
+        t->number("confining_stress", l.confining_stress_pa, Range::positive(), "Pa");
     l.stress_tolerance = t->number("stress_tolerance", l.stress_tolerance, Range::open(0.0, 1.0));
     l.servo_gain = t->number("servo_gain", l.servo_gain, Range{0.0, 1.0, true, false});
-    l.servo_max_speed_m_s = t->number("servo_max_speed", l.servo_max_speed_m_s,
-                                      Range::positive(), "m/s");
+    l.servo_max_speed_m_s =
+        t->number("servo_max_speed", l.servo_max_speed_m_s, Range::positive(), "m/s");
     l.local_damping = t->number("local_damping", l.local_damping, Range::half_open(0.0, 1.0));
-    l.consolidation_max_time_s = t->number("consolidation_max_time", l.consolidation_max_time_s,
-                                           Range::positive(), "s");
+    l.consolidation_max_time_s =
+        t->number("consolidation_max_time", l.consolidation_max_time_s, Range::positive(), "s");
     l.strain_rate_per_s = t->number("strain_rate", l.strain_rate_per_s, Range::positive(), "1/s");
     if (auto path_values = t->numbers("strain_path", Range::open(-0.5, 0.5))) {
       l.strain_path = *path_values;
       if (l.strain_path.empty())
-        t->problem("strain_path", "is empty; give axial strain turning points, e.g. [0.004, 0.002, 0.006]");
+        t->problem("strain_path",
+                   "is empty; give axial strain turning points, e.g. [0.004, 0.002, 0.006]");
       double prev = 0.0;
       for (std::size_t k = 0; k < l.strain_path.size(); ++k) {
         if (l.strain_path[k] == prev)
@@ -104,8 +107,8 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
       }
     }
     l.consolidation_friction = t->optional_number("consolidation_friction", Range::non_negative());
-    l.record_every_steps = static_cast<int>(t->integer("record_every_steps", l.record_every_steps,
-                                                       1, 1 << 30));
+    l.record_every_steps =
+        static_cast<int>(t->integer("record_every_steps", l.record_every_steps, 1, 1 << 30));
     t->finish();
   }
   root.finish();

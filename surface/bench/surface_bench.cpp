@@ -1,4 +1,4 @@
-// Speed of the surface stage per frame (issue 5): bed + height field, and height field + TIN
+// Speed of the surface stage per frame: bed + height field, and height field + TIN
 // volume, at 5k, 20k and 50k particles on a jittered FCC bed (radius 1 cm, default spacing).
 #include <benchmark/benchmark.h>
 
@@ -38,16 +38,16 @@ void HeightFieldAndTin(benchmark::State& state) {
   for (auto _ : state) {
     const surface::ParticleBed bed(f, surface::test::silo(wall, 10.0));
     const io::HeightField h = surface::make_height_field(bed);
-    benchmark::DoNotOptimize(surface::tin_volume(h, [&bed](double x, double y) {
-      return bed.height_at(x, y);
-    }));
+    benchmark::DoNotOptimize(
+        surface::tin_volume(h, [&bed](double x, double y) { return bed.height_at(x, y); }));
   }
 }
 
 void WholeFrame(benchmark::State& state) {
   double wall = 0.0;
   const io::Frame f = bed_of(static_cast<std::size_t>(state.range(0)), wall);
-  for (auto _ : state) benchmark::DoNotOptimize(surface::analyse_frame(f, surface::test::silo(wall, 10.0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(surface::analyse_frame(f, surface::test::silo(wall, 10.0)));
 }
 
 BENCHMARK(HeightField)->Arg(5000)->Arg(20000)->Arg(50000)->Unit(benchmark::kMillisecond);

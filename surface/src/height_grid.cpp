@@ -39,12 +39,14 @@ double grid_spacing(const ParticleBed& bed, const GridOptions& options) {
   if (!(h > 0.0) || !std::isfinite(h)) {
     throw io::InputError(fmt::format(
         "grid spacing {:g} m: spacing_m (or spacing_fraction times the smallest radius) must be "
-        "positive", h));
+        "positive",
+        h));
   }
   if (2.0 * bed.silo_radius_m() / h > static_cast<double>(kMaxNodesPerSide)) {
     throw io::InputError(fmt::format(
         "grid spacing {:g} m gives more than {} nodes across the silo of radius {:g} m; use a "
-        "larger spacing", h, kMaxNodesPerSide, bed.silo_radius_m()));
+        "larger spacing",
+        h, kMaxNodesPerSide, bed.silo_radius_m()));
   }
   return h;
 }
@@ -59,8 +61,9 @@ io::HeightField sample_height_field(double silo_radius_m, double spacing_m,
 }
 
 io::HeightField make_height_field(const ParticleBed& bed, const GridOptions& options) {
-  io::HeightField f = sample_height_field(bed.silo_radius_m(), grid_spacing(bed, options),
-                                          [&bed](double x, double y) { return bed.height_at(x, y); });
+  io::HeightField f =
+      sample_height_field(bed.silo_radius_m(), grid_spacing(bed, options),
+                          [&bed](double x, double y) { return bed.height_at(x, y); });
   f.time_s = bed.time_s();
   return f;
 }
@@ -86,7 +89,8 @@ HeightStats height_stats(const io::HeightField& field) {
 }
 
 double interpolate(const io::HeightField& f, double x_m, double y_m) {
-  if (f.nx == 0 || f.ny == 0 || !(f.spacing_m > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  if (f.nx == 0 || f.ny == 0 || !(f.spacing_m > 0.0))
+    return std::numeric_limits<double>::quiet_NaN();
   const double u = (x_m - f.origin_x_m) / f.spacing_m, v = (y_m - f.origin_y_m) / f.spacing_m;
   const double fi = std::floor(u), fj = std::floor(v);
   const double wu = u - fi, wv = v - fj;

@@ -69,9 +69,10 @@ ParticleBed::ParticleBed(const io::Frame& frame, const io::SiloGeometry& silo,
   io::Problems problems;
   const std::string where = fmt::format("frame at t = {:g} s", frame.time_s);
   if (!(silo.radius_m > 0.0) || !std::isfinite(silo.radius_m) || !std::isfinite(silo.floor_z_m)) {
-    problems.add(fmt::format("silo: radius_m = {:g}, floor_z_m = {:g}; the silo needs a positive "
-                             "finite radius and a finite floor height (check /silo in the run file)",
-                             silo.radius_m, silo.floor_z_m));
+    problems.add(
+        fmt::format("silo: radius_m = {:g}, floor_z_m = {:g}; the silo needs a positive "
+                    "finite radius and a finite floor height (check /silo in the run file)",
+                    silo.radius_m, silo.floor_z_m));
   }
   if (frame.position.empty()) {
     problems.add(where + ": the frame has no particles; a surface needs at least one");
@@ -95,14 +96,18 @@ ParticleBed::ParticleBed(const io::Frame& frame, const io::SiloGeometry& silo,
     const double r = frame.radius[k];
     if (!finite3(p)) {
       if (++bad_position <= kMaxExamples)
-        problems.add(fmt::format("{}: particle {} has a non-finite position; the run diverged "
-                                 "(check the time step)", where, k));
+        problems.add(
+            fmt::format("{}: particle {} has a non-finite position; the run diverged "
+                        "(check the time step)",
+                        where, k));
       continue;
     }
     if (!(r > 0.0) || !std::isfinite(r)) {
       if (++bad_radius <= kMaxExamples)
-        problems.add(fmt::format("{}: particle {} has radius {:g}; radii must be positive and "
-                                 "finite", where, k, r));
+        problems.add(
+            fmt::format("{}: particle {} has radius {:g}; radii must be positive and "
+                        "finite",
+                        where, k, r));
       continue;
     }
     const double z = p[2] - silo.floor_z_m;
@@ -124,10 +129,11 @@ ParticleBed::ParticleBed(const io::Frame& frame, const io::SiloGeometry& silo,
                              bad_position, bad_radius));
   }
   if (options.reject_outside && st.outside_wall > 0) {
-    problems.add(fmt::format("{}: {} particles lie outside the wall of radius {:g} m ({}...); "
-                             "check the silo radius and its units and that the silo axis is at "
-                             "x = y = 0", where, st.outside_wall, silo.radius_m,
-                             fmt::join(examples, ", ")));
+    problems.add(
+        fmt::format("{}: {} particles lie outside the wall of radius {:g} m ({}...); "
+                    "check the silo radius and its units and that the silo axis is at "
+                    "x = y = 0",
+                    where, st.outside_wall, silo.radius_m, fmt::join(examples, ", ")));
   }
   problems.throw_if_any();
 
@@ -240,7 +246,8 @@ std::optional<RayHit> ParticleBed::nearest_in_cone(const std::array<double, 3>& 
   if (footprint.any_point() && apex[2] > 0.0) {
     const double dx = floor_point[0] - apex[0], dy = floor_point[1] - apex[1];
     best = RayHit{{floor_point[0], floor_point[1], 0.0},
-                  std::sqrt(dx * dx + dy * dy + apex[2] * apex[2]), true};
+                  std::sqrt(dx * dx + dy * dy + apex[2] * apex[2]),
+                  true};
   }
   if (m.spheres.empty()) return best;
   // Spheres reach at most r_max beyond the footprint of the cone at the floor.

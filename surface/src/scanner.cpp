@@ -18,8 +18,8 @@ std::vector<std::array<double, 3>> fan(const ScannerSpec& spec) {
     const double theta = spec.max_polar_angle_rad * (p + 1) / spec.polar_count;
     for (int a = 0; a < spec.azimuth_count; ++a) {
       const double phi = 2.0 * std::numbers::pi * a / spec.azimuth_count;
-      dirs.push_back({std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                      -std::cos(theta)});
+      dirs.push_back(
+          {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), -std::cos(theta)});
     }
   }
   return dirs;
@@ -64,7 +64,10 @@ std::optional<double> march(const io::HeightField& f, const std::array<double, 3
       for (int it = 0; it < 40; ++it) {
         const double mid = 0.5 * (lo + hi);
         const auto bm = below(mid);
-        if (bm && *bm) hi = mid; else lo = mid;
+        if (bm && *bm)
+          hi = mid;
+        else
+          lo = mid;
       }
       return hi;
     }
@@ -82,7 +85,8 @@ std::vector<ScanPoint> scan(const ScannerSpec& spec, const io::HeightField& fiel
   const auto dirs = fan(spec);
   const std::array<double, 3> o{spec.x_m, spec.y_m, spec.mount_height_m};
   for (std::size_t k = 0; k < dirs.size(); ++k) {
-    if (const auto t = march(field, o, dirs[k])) out.push_back(noisy_point(spec, dirs[k], *t, draw, k));
+    if (const auto t = march(field, o, dirs[k]))
+      out.push_back(noisy_point(spec, dirs[k], *t, draw, k));
   }
   return out;
 }

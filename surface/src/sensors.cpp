@@ -31,8 +31,8 @@ Reading finish(const NoiseSpec& noise, std::uint64_t draw, double level, double 
   Reading r;
   r.valid = std::isfinite(level);
   r.true_level_m = r.valid ? level : kNaN;
-  r.level_m = r.valid ? level + noise.bias_m + noise.sigma_m * standard_normal(noise.seed, draw)
-                      : kNaN;
+  r.level_m =
+      r.valid ? level + noise.bias_m + noise.sigma_m * standard_normal(noise.seed, draw) : kNaN;
   r.echo_x_m = x;
   r.echo_y_m = y;
   r.echo_height_m = h;
@@ -54,14 +54,18 @@ SensorType parse_sensor_type(std::string_view name) {
   if (name == "plumb-bob" || name == "plumb_bob") return SensorType::kPlumbBob;
   if (name == "radar" || name == "ultrasonic") return SensorType::kRadar;
   throw io::InputError(fmt::format(
-      "sensor type '{}' is unknown; valid types: laser, plumb-bob, radar (alias ultrasonic)", name));
+      "sensor type '{}' is unknown; valid types: laser, plumb-bob, radar (alias ultrasonic)",
+      name));
 }
 
 std::string_view to_string(SensorType type) {
   switch (type) {
-    case SensorType::kLaser: return "laser";
-    case SensorType::kPlumbBob: return "plumb-bob";
-    case SensorType::kRadar: return "radar";
+    case SensorType::kLaser:
+      return "laser";
+    case SensorType::kPlumbBob:
+      return "plumb-bob";
+    case SensorType::kRadar:
+      return "radar";
   }
   return "unknown";
 }
@@ -74,7 +78,8 @@ double standard_normal(std::uint64_t seed, std::uint64_t draw) {
 
 void NoiseSpec::validate(const std::string& where, io::Problems& problems) const {
   if (!(sigma_m >= 0.0) || !std::isfinite(sigma_m))
-    problems.add(fmt::format("{}: noise sigma_m = {:g}; it must be finite and >= 0", where, sigma_m));
+    problems.add(
+        fmt::format("{}: noise sigma_m = {:g}; it must be finite and >= 0", where, sigma_m));
   if (!std::isfinite(bias_m))
     problems.add(fmt::format("{}: noise bias_m = {:g}; it must be finite", where, bias_m));
 }
@@ -90,13 +95,16 @@ SensorSpec SensorSpec::at_polar(SensorType type, double r_m, double theta_rad) {
 void SensorSpec::validate(const std::string& where, io::Problems& problems) const {
   if (!std::isfinite(x_m) || !std::isfinite(y_m))
     problems.add(fmt::format("{}: position ({:g}, {:g}) must be finite", where, x_m, y_m));
-  if (type == SensorType::kPlumbBob && (!(footprint_radius_m > 0.0) || !std::isfinite(footprint_radius_m)))
+  if (type == SensorType::kPlumbBob &&
+      (!(footprint_radius_m > 0.0) || !std::isfinite(footprint_radius_m)))
     problems.add(fmt::format("{}: plumb-bob footprint_radius_m = {:g}; it must be positive", where,
                              footprint_radius_m));
   if (type == SensorType::kRadar) {
     if (!(mount_height_m > 0.0) || !std::isfinite(mount_height_m))
-      problems.add(fmt::format("{}: radar mount_height_m = {:g}; give the height of the antenna "
-                               "above the floor (> 0)", where, mount_height_m));
+      problems.add(
+          fmt::format("{}: radar mount_height_m = {:g}; give the height of the antenna "
+                      "above the floor (> 0)",
+                      where, mount_height_m));
     if (!(beam_half_angle_rad >= 0.0) || !(beam_half_angle_rad < 0.5 * std::numbers::pi))
       problems.add(fmt::format("{}: radar beam_half_angle_rad = {:g}; it must lie in [0, pi/2)",
                                where, beam_half_angle_rad));

@@ -97,8 +97,8 @@ std::vector<std::string> members(hid_t group) {
   H5G_info_t info;
   if (H5Gget_info(group, &info) < 0) return names;
   for (hsize_t k = 0; k < info.nlinks; ++k) {
-    const ssize_t n = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0,
-                                         H5P_DEFAULT);
+    const ssize_t n =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
     if (n < 0) continue;
     std::string name(static_cast<std::size_t>(n) + 1, '\0');
     H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(),
@@ -133,8 +133,10 @@ SurfaceWriter::SurfaceWriter(const std::string& path, const std::string& scenari
   impl_->path = path;
   impl_->file = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
   if (!impl_->file.ok())
-    throw io::RuntimeFailure(fmt::format("{}: cannot create the surface file (check the folder "
-                                         "exists and is writable)", path));
+    throw io::RuntimeFailure(
+        fmt::format("{}: cannot create the surface file (check the folder "
+                    "exists and is writable)",
+                    path));
   const hid_t root = impl_->file.get();
   put(root, "format", std::string(kSurfaceFormat));
   put(root, "version", std::int64_t{kSurfaceVersion});
@@ -150,7 +152,8 @@ std::size_t SurfaceWriter::frame_count() const { return impl_->count; }
 void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) {
   const std::string name = fmt::format("{:06d}", impl_->count);
   const Id g(H5Gcreate2(impl_->frames.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  if (!g.ok()) throw io::RuntimeFailure(fmt::format("{}: cannot create /frames/{}", impl_->path, name));
+  if (!g.ok())
+    throw io::RuntimeFailure(fmt::format("{}: cannot create /frames/{}", impl_->path, name));
   put(g.get(), "time_s", f.time_s);
   put(g.get(), "frame_name", f.frame_name);
   put(g.get(), "scenario_name", f.scenario_name);
@@ -175,7 +178,8 @@ void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) 
                          H5P_DEFAULT));
   if (!ds.ok() ||
       H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, f.height_m.data()) < 0)
-    throw io::RuntimeFailure(fmt::format("{}: cannot write /frames/{}/height_m", impl_->path, name));
+    throw io::RuntimeFailure(
+        fmt::format("{}: cannot write /frames/{}/height_m", impl_->path, name));
   H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL);
   ++impl_->count;
 }
@@ -190,14 +194,17 @@ bool is_surface_file(const std::string& path) {
 std::vector<io::HeightField> read_surface_file(const std::string& path) {
   quiet();
   if (!readable_hdf5(path))
-    throw io::InputError(fmt::format("{}: not a readable HDF5 file; give a surface file written "
-                                     "by `silosense volume -o`", path));
+    throw io::InputError(
+        fmt::format("{}: not a readable HDF5 file; give a surface file written "
+                    "by `silosense volume -o`",
+                    path));
   const Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   const auto format = get_string(file.get(), "format");
   if (format != std::string(kSurfaceFormat))
-    throw io::InputError(fmt::format("{}: root attribute format is '{}', not '{}'; this is not a "
-                                     "surface file (write one with `silosense volume -o`)",
-                                     path, format.value_or("(missing)"), kSurfaceFormat));
+    throw io::InputError(
+        fmt::format("{}: root attribute format is '{}', not '{}'; this is not a "
+                    "surface file (write one with `silosense volume -o`)",
+                    path, format.value_or("(missing)"), kSurfaceFormat));
   const Id frames(H5Gopen2(file.get(), "frames", H5P_DEFAULT));
   if (!frames.ok()) throw io::InputError(fmt::format("{}: no /frames group", path));
   std::vector<io::HeightField> out;

@@ -27,7 +27,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 std::pair<double, double> circular_segment(double radius, double phi) {
   const double t = 2.0 * phi;
   const double t3 = t * t * t;
-  const double g = t < 1e-2 ? t3 / 6.0 - t3 * t * t / 120.0 + t3 * t3 * t / 5040.0 : t - std::sin(t);
+  const double g =
+      t < 1e-2 ? t3 / 6.0 - t3 * t * t / 120.0 + t3 * t3 * t / 5040.0 : t - std::sin(t);
   const double area = 0.5 * radius * radius * g;
   const double s = std::sin(phi);
   return {area, 4.0 * radius * s * s * s / (3.0 * g)};
@@ -114,8 +115,8 @@ DiskIntegral integrate_over_disk(const TinMesh& mesh, double silo_radius_m) {
     const Eigen::Vector3d& a = mesh.vertices[tri[0]];
     const Eigen::Vector3d& b = mesh.vertices[tri[1]];
     const Eigen::Vector3d& c = mesh.vertices[tri[2]];
-    const double area = 0.5 * std::abs((b.x() - a.x()) * (c.y() - a.y()) -
-                                       (c.x() - a.x()) * (b.y() - a.y()));
+    const double area =
+        0.5 * std::abs((b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y()));
     out.area_m2 += area;
     out.volume_m3 += area * (a.z() + b.z() + c.z()) / 3.0;
     for (int e = 0; e < 3; ++e) {
@@ -139,8 +140,8 @@ DiskIntegral integrate_over_disk(const TinMesh& mesh, double silo_radius_m) {
     const double det = u.x() * v.y() - v.x() * u.y();
     const double gx = (u.z() * v.y() - v.z() * u.y()) / det;
     const double gy = (u.x() * v.z() - v.x() * u.z()) / det;
-    const double phi = 0.5 * std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()),
-                                        p.x() * q.x() + p.y() * q.y());
+    const double phi =
+        0.5 * std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()), p.x() * q.x() + p.y() * q.y());
     const auto [seg_area, seg_dist] = circular_segment(silo_radius_m, phi);
     const Eigen::Vector2d mid = Eigen::Vector2d(p.x() + q.x(), p.y() + q.y()).normalized();
     const double cx = seg_dist * mid.x(), cy = seg_dist * mid.y();

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <sstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 namespace silosense::test {
@@ -86,8 +86,8 @@ inline std::string liggghts_frame(long timestep, int n, double axis_x, double ax
     const double rr = 0.3 + 0.1 * (layer % 2);
     fmt::format_to(std::back_inserter(out),
                    "{} 1 1 {:g} {:g} {:g} 0 0 0 0 0 {:g} 0 0 -0.5 {:g} 0 0 {:g} {:g} \n", i + 1,
-                   axis_x + rr * std::cos(a), axis_y + rr * std::sin(a),
-                   floor_z + r + 0.04 * layer, -0.1 * layer, 0.1 * (i % 3), r, mass);
+                   axis_x + rr * std::cos(a), axis_y + rr * std::sin(a), floor_z + r + 0.04 * layer,
+                   -0.1 * layer, 0.1 * (i % 3), r, mass);
   }
   return out;
 }

@@ -32,7 +32,8 @@ std::map<std::string, std::string> shown_defaults(const std::string& command) {
   std::istringstream lines(r.out);
   const std::regex option_line(R"(^\s+(-[^ ]+))");
   for (std::string line; std::getline(lines, line);) {
-    const std::string column = line.substr(0, line.find("   ", 2));  // names and type, no description
+    const std::string column =
+        line.substr(0, line.find("   ", 2));  // names and type, no description
     std::smatch m;
     if (!std::regex_search(column, m, option_line)) continue;
     // After the names: the type, perhaps a check ("FLOAT:FLOAT in [0 - 89]"), then "=default".
@@ -51,7 +52,9 @@ struct Expected {
 };
 
 Expected num(std::string option, double value) { return {std::move(option), value, ""}; }
-Expected str(std::string option, std::string value) { return {std::move(option), std::nullopt, std::move(value)}; }
+Expected str(std::string option, std::string value) {
+  return {std::move(option), std::nullopt, std::move(value)};
+}
 
 void expect_defaults(const std::string& command, const std::vector<Expected>& expected) {
   const auto shown = shown_defaults(command);
@@ -62,7 +65,8 @@ void expect_defaults(const std::string& command, const std::vector<Expected>& ex
     } else if (e.number && it->second.empty()) {
       ADD_FAILURE() << command << " " << e.option << " shows no default";
     } else if (e.number) {
-      EXPECT_EQ(std::stod(it->second), *e.number) << command << " " << e.option << " shows " << it->second;
+      EXPECT_EQ(std::stod(it->second), *e.number)
+          << command << " " << e.option << " shows " << it->second;
     } else {
       EXPECT_EQ(it->second, e.text) << command << " " << e.option;
     }
@@ -126,7 +130,8 @@ TEST(CliDefaults, OptimizeShowsTheLibraryDefaults) {
 TEST(CliDefaults, EvaluateShowsTheLibraryDefaults) {
   expect_defaults("evaluate", run_settings_defaults(true, true));
   const optimize::MountConstraints c;
-  expect_defaults("evaluate", {num("--clearance", c.wall_clearance_m), num("--spacing", c.min_spacing_m)});
+  expect_defaults("evaluate",
+                  {num("--clearance", c.wall_clearance_m), num("--spacing", c.min_spacing_m)});
 }
 
 TEST(CliDefaults, ReportShowsTheLibraryDefaults) {
@@ -140,7 +145,8 @@ TEST(CliDefaults, ReportShowsTheLibraryDefaults) {
 TEST(CliDefaults, SensorsShowsTheSurfaceSensorDefaults) {
   const surface::SensorSpec spec;
   const surface::NoiseSpec noise;
-  // --half-angle is the command's own default (SensorSpec's is 0): the same as optimize's --beam-deg.
+  // --half-angle is the command's own default (SensorSpec's is 0): the same as optimize's
+  // --beam-deg.
   expect_defaults("sensors", {str("--type", std::string(surface::to_string(spec.type))),
                               num("--footprint", spec.footprint_radius_m),
                               num("--half-angle", optimize::RunSettings{}.beam_half_angle_deg),
@@ -161,9 +167,11 @@ TEST(CliDefaults, DocsStateTheSearchDefaults) {
         fmt::format("--random-starts {}", o.random_starts),
         fmt::format("--sensors {}-{}", o.min_sensors, o.max_sensors)}) {
     bool stated = false;  // the flag and its whole value: "--random-starts 8", not "... 80"
-    for (auto at = doc.find(flag); at != std::string::npos && !stated; at = doc.find(flag, at + 1)) {
+    for (auto at = doc.find(flag); at != std::string::npos && !stated;
+         at = doc.find(flag, at + 1)) {
       const auto end = at + flag.size();
-      stated = end == doc.size() || !(std::isalnum(static_cast<unsigned char>(doc[end])) || doc[end] == '-');
+      stated = end == doc.size() ||
+               !(std::isalnum(static_cast<unsigned char>(doc[end])) || doc[end] == '-');
     }
     EXPECT_TRUE(stated) << "docs/optimize.md does not state " << flag;
   }

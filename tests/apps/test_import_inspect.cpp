@@ -80,12 +80,13 @@ TEST(CliImport, BadDumpExitsTwoNamingFileAndLine) {
   const auto out = temp_path("never.h5");
   const auto r = run_silosense(fmt::format("import {} -o {}", quoted(dump), quoted(out)));
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("error: " + dump + ":9: the ATOMS header has no 'radius' or "
+  EXPECT_THAT(r.err, HasSubstr("error: " + dump +
+                               ":9: the ATOMS header has no 'radius' or "
                                "'diameter' column"));
   EXPECT_FALSE(std::filesystem::exists(out));
 
-  const auto missing = run_silosense("import " + quoted(temp_path("nope.dump")) + " -o " +
-                                     quoted(out));
+  const auto missing =
+      run_silosense("import " + quoted(temp_path("nope.dump")) + " -o " + quoted(out));
   EXPECT_EQ(missing.code, 2);
   EXPECT_THAT(missing.err, HasSubstr("nope.dump: cannot open the dump"));
 }
@@ -94,8 +95,8 @@ TEST(CliImport, BadOptionsExitTwoWithTheFix) {
   const auto dump = temp_path("ok.dump");
   write_text(dump, liggghts_frame(0, 3, 0, 0, 0));
   const auto out = temp_path("run.h5");
-  auto r = run_silosense(fmt::format("import {} -o {} --silo-diameter 1", quoted(dump),
-                                     quoted(out)));
+  auto r =
+      run_silosense(fmt::format("import {} -o {} --silo-diameter 1", quoted(dump), quoted(out)));
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--silo-diameter and --silo-height go together"));
   r = run_silosense(fmt::format("import {} -o {} --silo-axis 1,abc", quoted(dump), quoted(out)));
@@ -144,7 +145,8 @@ TEST(CliInspect, DamagedFrameIsListedAndExitsTwo) {
   const auto r = run_silosense("inspect --json " + quoted(path));
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("\"frame_count\": 2"));
-  EXPECT_THAT(r.out, HasSubstr("\"error\": \"" + path + ": frame 000001: particle 1 (id 2) has "
+  EXPECT_THAT(r.out, HasSubstr("\"error\": \"" + path +
+                               ": frame 000001: particle 1 (id 2) has "
                                "radius -0.01"));
   EXPECT_THAT(r.err, HasSubstr("error: " + path + ": frame 000001: particle 1"));
   const auto text = run_silosense("inspect " + quoted(path));

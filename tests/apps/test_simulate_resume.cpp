@@ -1,4 +1,4 @@
-// Kill and resume (issue 4): a silo run killed with SIGKILL and resumed from its checkpoint
+// Kill and resume: a silo run killed with SIGKILL and resumed from its checkpoint
 // ends with the same frames and history, bit for bit, as an uninterrupted run; frame numbering
 // and the XDMF series continue. Plus the resume errors a user can make, and checkpoints this build
 // must refuse: one with an entry missing, one of an older format version, one gone stale.
@@ -19,7 +19,8 @@ namespace {
 
 // The small centre preset shrunk to 500 grains in a 0.3 m silo (as tests/dem/test_silo_run).
 std::string tiny_scenario() {
-  std::string t = read_text(std::string(SILOSENSE_SOURCE_DIR) + "/data/scenarios/small_center.toml");
+  std::string t =
+      read_text(std::string(SILOSENSE_SOURCE_DIR) + "/data/scenarios/small_center.toml");
   for (auto [from, to] : {std::pair{"diameter = 0.6", "diameter = 0.3"},
                           {"height = 0.5", "height = 0.3"},
                           {"particles = 4000", "particles = 500"},
@@ -93,13 +94,13 @@ TEST(SimulateResume, KilledRunResumesToTheSameFinalFrameBitForBit) {
   const auto ckpt = killed + ".ckpt";
   std::filesystem::remove(ckpt);
 
-  const auto ref = run_silosense(fmt::format("simulate {} -o {} -q --threads 1", quoted(scenario),
-                                             quoted(whole)));
+  const auto ref = run_silosense(
+      fmt::format("simulate {} -o {} -q --threads 1", quoted(scenario), quoted(whole)));
   ASSERT_EQ(ref.code, 0) << ref.err;
 
   // Killed once the discharge has written a couple of frames past a checkpoint.
-  const pid_t pid = start_simulate({scenario, "-o", killed, "-q", "--threads", "1",
-                                    "--checkpoint-every", "0.05"});
+  const pid_t pid = start_simulate(
+      {scenario, "-o", killed, "-q", "--threads", "1", "--checkpoint-every", "0.05"});
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
   bool exited = false;
   while (std::chrono::steady_clock::now() < deadline) {

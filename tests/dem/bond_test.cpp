@@ -13,7 +13,8 @@ namespace {
 using testing::linear_material;
 using testing::sphere;
 
-Material bonded_material(double kn, double friction, double normal_strength, double shear_strength) {
+Material bonded_material(double kn, double friction, double normal_strength,
+                         double shear_strength) {
   Material m = linear_material("pe", kn, 0.0, friction);
   m.bond_normal_strength = normal_strength;
   m.bond_shear_strength = shear_strength;
@@ -128,8 +129,8 @@ TEST(ContactBond, BondedPairKeepsOrBreaksByTheEnergyBalance) {
       EXPECT_NEAR(widest / amplitude, 1.0, 0.005);
     } else {
       EXPECT_EQ(e.bonded_pair_count(), 0u);
-      const double expected = std::sqrt((2 * v0) * (2 * v0) + k * d0 * d0 / ms -
-                                        strength * strength / (k * ms));
+      const double expected =
+          std::sqrt((2 * v0) * (2 * v0) + k * d0 * d0 / ms - strength * strength / (k * ms));
       testing::report("leaving speed after the bond broke [m/s]", v_rel, expected);
       EXPECT_NEAR(v_rel / expected, 1.0, 0.005);
     }

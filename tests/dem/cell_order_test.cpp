@@ -30,14 +30,16 @@ dem::ParticleStore lattice(int nx, int ny, int nz) {
 }
 
 // The largest coordinate `axis` of the first half of the order, and the smallest of the second.
-std::pair<double, double> halves(const dem::ParticleStore& p, const std::vector<std::uint32_t>& order,
-                                 int axis) {
+std::pair<double, double> halves(const dem::ParticleStore& p,
+                                 const std::vector<std::uint32_t>& order, int axis) {
   const std::size_t half = order.size() / 2;
   double first_max = -1e9, second_min = 1e9;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const double c = p.position[order[k]][axis];
-    if (k < half) first_max = std::max(first_max, c);
-    else second_min = std::min(second_min, c);
+    if (k < half)
+      first_max = std::max(first_max, c);
+    else
+      second_min = std::min(second_min, c);
   }
   return {first_max, second_min};
 }

@@ -34,9 +34,9 @@ SystemSpec bin(int threads) {
     for (int j = 0; j < 8; ++j)
       for (int k = 0; k < 12; ++k) {
         const Vec3 x(-0.07 + 0.02 * i, -0.07 + 0.02 * j, 0.012 + 0.021 * k);
-        spec.particles.push_back(
-            sphere(x + 0.001 * Vec3(u(rng), u(rng), 0), 0.3 * Vec3(u(rng), u(rng), u(rng)),
-                   0.008 + 0.001 * u(rng), "grain"));
+        spec.particles.push_back(sphere(x + 0.001 * Vec3(u(rng), u(rng), 0),
+                                        0.3 * Vec3(u(rng), u(rng), u(rng)), 0.008 + 0.001 * u(rng),
+                                        "grain"));
       }
   spec.walls.push_back({"wall", CylinderWall{0, 0, 0.1, 0.0, 0.4}, "grain", std::nullopt});
   FloorWall floor;
@@ -66,7 +66,8 @@ void expect_identical(const Engine& a, const Engine& b) {
   std::size_t differing = 0;
   for (std::size_t i = 0; i < fa.size(); ++i)
     differing += fa.id[i] != fb.id[i] || fa.position[i] != fb.position[i] ||
-                 fa.velocity[i] != fb.velocity[i] || fa.angular_velocity[i] != fb.angular_velocity[i];
+                 fa.velocity[i] != fb.velocity[i] ||
+                 fa.angular_velocity[i] != fb.angular_velocity[i];
   EXPECT_EQ(differing, 0u);
   EXPECT_EQ(a.time_s(), b.time_s());
   EXPECT_EQ(a.step_index(), b.step_index());
@@ -81,7 +82,8 @@ TEST(EngineCheckpoint, RestoredEngineContinuesBitForBit) {
   run_for(a, 0.19);  // the grains land and pack
   a.set_hole_open(a.wall("floor"), "hole0", true);
   a.set_local_damping(0.0);
-  a.set_wall_radial_velocity(a.wall("wall"), 0.01);  // a moving wall's position and travel go along too
+  a.set_wall_radial_velocity(a.wall("wall"),
+                             0.01);  // a moving wall's position and travel go along too
   run_for(a, 0.011);
   ASSERT_GT(a.neighbor_rebuilds(), 8u);  // at least one re-sort (every 8 rebuilds) behind us
   ASSERT_GT(a.contact_count(), 500u);    // sliding and rolling springs in the slots

@@ -36,10 +36,12 @@ Material rigid_wall(double restitution, double friction = 0.0) {
 }
 
 // Runs one sphere-sphere impact (relative speed 2 v) with the given material.
-testing::CollisionRecord two_spheres(const Material& m, double r, double v, double dt, double* e_out) {
+testing::CollisionRecord two_spheres(const Material& m, double r, double v, double dt,
+                                     double* e_out) {
   SystemSpec spec;
   spec.materials = {m};
-  spec.particles = {sphere({-r - 1e-4, 0, 0}, {v, 0, 0}, r, m.name), sphere({r + 1e-4, 0, 0}, {-v, 0, 0}, r, m.name)};
+  spec.particles = {sphere({-r - 1e-4, 0, 0}, {v, 0, 0}, r, m.name),
+                    sphere({r + 1e-4, 0, 0}, {-v, 0, 0}, r, m.name)};
   spec.run.contact_model = "hertz_mindlin";
   spec.run.gravity = Vec3::Zero();
   spec.run.time_step_s = dt;
@@ -69,7 +71,9 @@ WallImpact sphere_on_plane(const Material& m, const Material& wall, double r, Ve
   spec.run.gravity = Vec3::Zero();
   spec.run.time_step_s = dt;
   Engine e(spec);
-  auto gap = [](const Engine& en) { return en.particles().position[0].z() - en.particles().radius[0]; };
+  auto gap = [](const Engine& en) {
+    return en.particles().position[0].z() - en.particles().radius[0];
+  };
   WallImpact out;
   out.rec = testing::record_collision(e, gap, 10000000);
   out.velocity = e.particles().velocity[0];
@@ -109,9 +113,12 @@ TEST(ChungOoi, Test2NormalImpactOnRigidPlane) {
                                    testing::sphere_mass(r, mm.density), v);
     const auto out = sphere_on_plane(ball, rigid_wall(1.0), r, {0, 0, -v}, ref.duration / 2000.0);
     ASSERT_TRUE(out.rec.complete());
-    testing::report(std::string("test 2 ") + mm.name + " max overlap [m]", out.rec.max_overlap, ref.overlap);
-    testing::report(std::string("test 2 ") + mm.name + " peak force [N]", out.rec.max_force, ref.force);
-    testing::report(std::string("test 2 ") + mm.name + " duration [s]", out.rec.duration(), ref.duration);
+    testing::report(std::string("test 2 ") + mm.name + " max overlap [m]", out.rec.max_overlap,
+                    ref.overlap);
+    testing::report(std::string("test 2 ") + mm.name + " peak force [N]", out.rec.max_force,
+                    ref.force);
+    testing::report(std::string("test 2 ") + mm.name + " duration [s]", out.rec.duration(),
+                    ref.duration);
     EXPECT_NEAR(out.rec.max_overlap / ref.overlap, 1.0, 0.02) << mm.name;
     EXPECT_NEAR(out.rec.max_force / ref.force, 1.0, 0.02) << mm.name;
     EXPECT_NEAR(out.rec.duration() / ref.duration, 1.0, 0.02) << mm.name;
@@ -121,12 +128,13 @@ TEST(ChungOoi, Test2NormalImpactOnRigidPlane) {
 
 // Test 3: the restitution coefficient given in is the one that comes out, e in {0.2, ..., 1.0},
 // sphere-sphere (glass, test 1 set-up at 3.9 m/s) and sphere-plane (Al alloy, test 2),
-// with the default clamped normal force and with tension allowed. Tolerance 2 % (issue 3).
+// with the default clamped normal force and with tension allowed. Tolerance 2 %.
 TEST(ChungOoi, Test3RestitutionIdentity) {
   for (bool tension : {false, true}) {
     for (double e_in : {0.2, 0.4, 0.6, 0.8, 1.0}) {
       SCOPED_TRACE(::testing::Message() << "e = " << e_in << (tension ? " tension" : " clamped"));
-      EXPECT_NEAR(hertz_restitution(restitution_damping_factor(e_in, tension), tension), e_in, 1e-4);
+      EXPECT_NEAR(hertz_restitution(restitution_damping_factor(e_in, tension), tension), e_in,
+                  1e-4);
 
       Material al = hertz_material("al", 70e9, 0.3, 2699.0, e_in);
       Material wall = hertz_material("wall", kInf, 0.0, 1.0, e_in);
@@ -141,7 +149,9 @@ TEST(ChungOoi, Test3RestitutionIdentity) {
       spec.run.model_options.normal_tension = tension;
       spec.run.time_step_s = ref.duration / 2000.0;
       Engine e(spec);
-      auto gap = [](const Engine& en) { return en.particles().position[0].z() - en.particles().radius[0]; };
+      auto gap = [](const Engine& en) {
+        return en.particles().position[0].z() - en.particles().radius[0];
+      };
       ASSERT_TRUE(testing::record_collision(e, gap, 1000000).complete());
       testing::report(std::string("test 3 sphere-plane e") + (tension ? " tension" : " clamped"),
                       e.particles().velocity[0].z() / v, e_in);
@@ -150,7 +160,8 @@ TEST(ChungOoi, Test3RestitutionIdentity) {
       if (!tension) {
         Material glass = hertz_material("glass", 48e9, 0.2, 2800.0, e_in);
         double e_out = 0.0;
-        const Hertz ref2 = hertz_theory(48e9 / 1.92, 0.005, testing::sphere_mass(0.01, 2800.0) / 2, 7.8);
+        const Hertz ref2 =
+            hertz_theory(48e9 / 1.92, 0.005, testing::sphere_mass(0.01, 2800.0) / 2, 7.8);
         ASSERT_TRUE(two_spheres(glass, 0.01, 3.9, ref2.duration / 2000.0, &e_out).complete());
         testing::report("test 3 sphere-sphere e clamped", e_out, e_in);
         EXPECT_NEAR(e_out, e_in, 0.02 * e_in);
@@ -165,7 +176,7 @@ TEST(ChungOoi, Test3RestitutionIdentity) {
 // (tan(theta) > 7/2 mu (1 + e), here theta > 32.8 deg) follows the rigid-body impulse solution:
 //   vt' = vt - mu (1 + e) vn, omega' = 5/2 mu (1 + e) vn / R, rebound angle atan(vt' / (e vn)),
 // tangential restitution of the contact point (vt' - omega' R) / vt = 1 - 7/2 mu (1 + e) / tan.
-// Tolerance 2 % (issue 3).
+// Tolerance 2 %.
 TEST(ChungOoi, Test4ObliqueImpact) {
   const double r = 2.55e-3, speed = 3.9, mu = 0.092, e_in = 1.0;
   const Material alumina = hertz_material("alumina", 380e9, 0.23, 4000.0, e_in, mu);
@@ -187,11 +198,13 @@ TEST(ChungOoi, Test4ObliqueImpact) {
       const double spin_ref = 2.5 * mu * (1.0 + e_in) * vn / r;
       EXPECT_NEAR(out.velocity.x() / vt_ref, 1.0, 0.02);
       EXPECT_NEAR(out.spin.y() / spin_ref, 1.0, 0.02);
-      EXPECT_NEAR(std::atan2(out.velocity.x(), out.velocity.z()) / std::atan2(vt_ref, e_in * vn), 1.0, 0.02);
+      EXPECT_NEAR(std::atan2(out.velocity.x(), out.velocity.z()) / std::atan2(vt_ref, e_in * vn),
+                  1.0, 0.02);
       const double et_ref = 1.0 - 3.5 * mu * (1.0 + e_in) / std::tan(deg * kDeg);
       const std::string at = " at " + std::to_string(static_cast<int>(deg)) + " deg";
       testing::report("test 4 rebound spin [rad/s]" + at, out.spin.y(), spin_ref);
-      testing::report("test 4 tangential restitution" + at, (out.velocity.x() - out.spin.y() * r) / vt, et_ref);
+      testing::report("test 4 tangential restitution" + at,
+                      (out.velocity.x() - out.spin.y() * r) / vt, et_ref);
       EXPECT_NEAR((out.velocity.x() - out.spin.y() * r) / vt / et_ref, 1.0, 0.02);
     }
   }

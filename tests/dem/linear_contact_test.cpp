@@ -31,7 +31,7 @@ Oscillator oscillator(double k, double m, double beta, bool tension) {
   if (tension) return {kPi / wd, std::exp(-kPi * beta / std::sqrt(1.0 - beta * beta))};
   const double a = beta * w0;
   const double ts = (kPi - std::atan2(2.0 * a * wd, w0 * w0 - 2.0 * a * a)) / wd;
-  const double x = std::exp(-a * ts) * std::sin(wd * ts) / wd;                       // per unit v0
+  const double x = std::exp(-a * ts) * std::sin(wd * ts) / wd;  // per unit v0
   const double v = std::exp(-a * ts) * (std::cos(wd * ts) - a / wd * std::sin(wd * ts));
   return {ts + x / -v, -v};
 }
@@ -41,11 +41,13 @@ struct Case {
   bool tension;
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << "beta " << c.beta << (c.tension ? " tension" : " clamped"); }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "beta " << c.beta << (c.tension ? " tension" : " clamped");
+}
 
 class LinearRestitution : public ::testing::TestWithParam<Case> {};
 
-// Reference: the oscillator above. Tolerance 0.5 % on contact duration and restitution (issue 3).
+// Reference: the oscillator above. Tolerance 0.5 % on contact duration and restitution.
 TEST_P(LinearRestitution, ParticleParticle) {
   const Case c = GetParam();
   const double r = 0.01, kn = 1e5, v0 = 0.5;
@@ -78,7 +80,8 @@ TEST_P(LinearRestitution, ParticleWall) {
   const double r = 0.01, kn = 1e5, v0 = 0.5;
   SystemSpec spec;
   // Wall twice as stiff as the particle: springs in series give k = 2/3 kn.
-  spec.materials = {linear_material("ball", kn, c.beta), linear_material("steel", 2.0 * kn, c.beta)};
+  spec.materials = {linear_material("ball", kn, c.beta),
+                    linear_material("steel", 2.0 * kn, c.beta)};
   spec.particles = {sphere({0, 0, 0.0105}, {0, 0, -v0}, r, "ball")};
   spec.walls = {testing::plane({0, 0, 0}, {0, 0, 1}, "steel")};
   spec.run.gravity = Vec3::Zero();
@@ -87,13 +90,16 @@ TEST_P(LinearRestitution, ParticleWall) {
   const Oscillator ref = oscillator(2.0 / 3.0 * kn, m, c.beta, c.tension);
   spec.run.time_step_s = ref.duration / 2000.0;
   Engine e(spec);
-  auto gap = [](const Engine& en) { return en.particles().position[0].z() - en.particles().radius[0]; };
+  auto gap = [](const Engine& en) {
+    return en.particles().position[0].z() - en.particles().radius[0];
+  };
   const auto rec = testing::record_collision(e, gap, 100000);
   ASSERT_TRUE(rec.complete());
   testing::report("pw duration [s]", rec.duration(), ref.duration);
   testing::report("pw restitution", e.particles().velocity[0].z() / v0, ref.restitution);
   EXPECT_NEAR(rec.duration() / ref.duration, 1.0, 0.005) << "beta " << c.beta;
-  EXPECT_NEAR(e.particles().velocity[0].z() / v0 / ref.restitution, 1.0, 0.005) << "beta " << c.beta;
+  EXPECT_NEAR(e.particles().velocity[0].z() / v0 / ref.restitution, 1.0, 0.005)
+      << "beta " << c.beta;
 }
 
 INSTANTIATE_TEST_SUITE_P(Damping, LinearRestitution,
@@ -108,7 +114,8 @@ INSTANTIATE_TEST_SUITE_P(Damping, LinearRestitution,
 // The default (clamped) normal force never pulls: the restitution exceeds the textbook value.
 TEST(LinearRestitution, ClampedIsAboveTextbook) {
   for (double beta : {0.2, 0.4, 0.6}) {
-    EXPECT_GT(oscillator(1.0, 1.0, beta, false).restitution, oscillator(1.0, 1.0, beta, true).restitution);
+    EXPECT_GT(oscillator(1.0, 1.0, beta, false).restitution,
+              oscillator(1.0, 1.0, beta, true).restitution);
   }
 }
 
@@ -117,7 +124,8 @@ TEST(LinearRestitution, ClampedIsAboveTextbook) {
 // unequal-size collision with spin.
 TEST(Momentum, ConservedInIsolatedCollision) {
   SystemSpec spec;
-  spec.materials = {linear_material("a", 1e5, 0.3, 0.5), linear_material("b", 3e5, 0.1, 0.3, 1200.0)};
+  spec.materials = {linear_material("a", 1e5, 0.3, 0.5),
+                    linear_material("b", 3e5, 0.1, 0.3, 1200.0)};
   spec.particles = {sphere({-0.02, 0.003, 0.001}, {1.0, 0.1, -0.2}, 0.01, "a"),
                     sphere({0.01, 0, 0}, {-0.5, 0.0, 0.3}, 0.015, "b")};
   spec.particles[0].angular_velocity = Vec3(10, -30, 5);

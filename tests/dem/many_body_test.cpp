@@ -54,7 +54,7 @@ SystemSpec box_of_spheres(int n, double r, double a, double speed, const Materia
 
 // Reference: with no damping and no friction the contact forces are conservative, and velocity
 // Verlet (symplectic) keeps kinetic + elastic energy within a bounded oscillation. Tolerance
-// 0.1 % of the initial energy over the whole run (issue 3), sampled every 500 steps.
+// 0.1 % of the initial energy over the whole run, sampled every 500 steps.
 double max_energy_drift(long steps, long* contacts_seen, const std::string& model = "linear_pfc") {
   Material m = linear_material("elastic", 1e5, 0.0, 0.0);
   m.young_modulus = 5e7;
@@ -156,7 +156,8 @@ TEST(Determinism, VectorPairKernelsMatchOneAtATime) {
     for (int lanes : {2, 4, 8}) {
       const io::Frame vec = run(lanes);
       ASSERT_EQ(one.size(), vec.size());
-      EXPECT_EQ(particles_differing(one, vec), 0u) << "normal_tension " << tension << ", " << lanes << " lanes";
+      EXPECT_EQ(particles_differing(one, vec), 0u)
+          << "normal_tension " << tension << ", " << lanes << " lanes";
     }
   }
 }

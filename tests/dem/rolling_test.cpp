@@ -48,14 +48,15 @@ double incline_acceleration(const std::string& model, double theta_deg, double m
 }
 
 // Reference: rolling without slip, a = 5/7 g sin(theta) (solid sphere, I = 2/5 m R^2), while
-// tan(theta) < 7/2 mu. Tolerance 1 % (issue 3).
+// tan(theta) < 7/2 mu. Tolerance 1 %.
 TEST(Incline, RollsWithoutSlipAtFiveSevenths) {
   for (const char* model : {"linear_pfc", "hertz_mindlin"}) {
     for (double theta : {10.0, 20.0, 30.0}) {
       const double a = incline_acceleration(model, theta, 0.5);
       testing::report(std::string(model) + " rolling a, theta " + std::to_string(theta), a,
                       5.0 / 7.0 * kG * std::sin(theta * kDeg));
-      EXPECT_NEAR(a / (5.0 / 7.0 * kG * std::sin(theta * kDeg)), 1.0, 0.01) << model << " " << theta;
+      EXPECT_NEAR(a / (5.0 / 7.0 * kG * std::sin(theta * kDeg)), 1.0, 0.01)
+          << model << " " << theta;
     }
   }
 }
@@ -76,7 +77,7 @@ TEST(Incline, SlidesAboveTheCriticalAngle) {
 
 // Reference: EPSD rolling resistance at full mobilisation gives a resisting moment mu_r R m g;
 // with rolling without slip, m a = -F and I a / R = F R - mu_r R m g, so the sphere decelerates
-// at 5/7 mu_r g (Ai et al. 2011). Tolerance 2 % (issue 3), for both base models.
+// at 5/7 mu_r g (Ai et al. 2011). Tolerance 2 %, for both base models.
 TEST(RollingResistance, DeceleratesAtFiveSeventhsMuRG) {
   for (const char* model : {"linear_pfc+rolling_epsd", "hertz_mindlin+rolling_epsd"}) {
     for (double mu_r : {0.02, 0.1}) {
@@ -99,7 +100,8 @@ TEST(RollingResistance, DeceleratesAtFiveSeventhsMuRG) {
       spec.run.domain_max = Vec3(10, 1, 1);
       Engine e(spec);
       e.advance(0.05);
-      const double t0 = e.time_s(), x0 = e.particles().position[0].x(), u0 = e.particles().velocity[0].x();
+      const double t0 = e.time_s(), x0 = e.particles().position[0].x(),
+                   u0 = e.particles().velocity[0].x();
       const double span = 0.4 * u0 / (5.0 / 7.0 * mu_r * kG);  // stop well before it comes to rest
       e.advance(span);
       const double dt = e.time_s() - t0;

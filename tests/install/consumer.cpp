@@ -38,12 +38,11 @@ int main() {
   field.origin_x_m = field.origin_y_m = -1.0;
   for (std::size_t j = 0; j < field.ny; ++j)
     for (std::size_t i = 0; i < field.nx; ++i)
-      field.height_m.push_back(std::hypot(field.x(i), field.y(j)) <= 1.0
-                                   ? 0.5
-                                   : silosense::io::HeightField::kOutside);
+      field.height_m.push_back(
+          std::hypot(field.x(i), field.y(j)) <= 1.0 ? 0.5 : silosense::io::HeightField::kOutside);
   const double v = silosense::surface::tin_volume(field).volume_m3;
   const double v_ref = std::numbers::pi * 0.5;
-  std::printf("fall: z = %.6f m (expected %.6f); flat bed: %.5f m3 (expected %.5f)\n", z, z_ref,
-              v, v_ref);
+  std::printf("fall: z = %.6f m (expected %.6f); flat bed: %.5f m3 (expected %.5f)\n", z, z_ref, v,
+              v_ref);
   return std::abs(z - z_ref) < 1e-3 && std::abs(v - v_ref) < 1e-3 * v_ref ? 0 : 1;
 }

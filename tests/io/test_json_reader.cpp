@@ -34,15 +34,17 @@ TEST(JsonReader, SyntaxErrorNamesFileLineColumnAndByte) {
 TEST(JsonReader, DepthIsLimitedWhileParsing) {
   const int levels = 60000;
   const std::string deep = std::string(levels, '[') + std::string(levels, ']');
-  EXPECT_THAT(error_of([&] { parse_json(deep, "deep.json"); }),
-              HasSubstr("deep.json: not valid JSON: arrays and objects nest deeper than 256 levels"));
+  EXPECT_THAT(
+      error_of([&] { parse_json(deep, "deep.json"); }),
+      HasSubstr("deep.json: not valid JSON: arrays and objects nest deeper than 256 levels"));
   const std::string objects = [] {
     std::string s;
     for (int i = 0; i < 300; ++i) s += "{\"a\": ";
     return s + "1" + std::string(300, '}');
   }();
   EXPECT_THAT(error_of([&] { parse_json(objects, "o.json"); }), HasSubstr("nest deeper than 256"));
-  EXPECT_NO_THROW(parse_json(std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']'), "ok.json"));
+  EXPECT_NO_THROW(
+      parse_json(std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']'), "ok.json"));
 }
 
 TEST(JsonReader, NodesNameThePointerAndTheExpectedType) {
@@ -51,24 +53,32 @@ TEST(JsonReader, NodesNameThePointerAndTheExpectedType) {
   EXPECT_EQ(root.at("a").at("b").at(0).number(), 1.0);
   EXPECT_EQ(root.string_at("s"), "t");
   EXPECT_FALSE(root.find("missing").has_value());
-  EXPECT_THAT(error_of([&] { root.number_at("c"); }), HasSubstr("n.json: /c: key is missing; expected a number"));
+  EXPECT_THAT(error_of([&] { root.number_at("c"); }),
+              HasSubstr("n.json: /c: key is missing; expected a number"));
   EXPECT_THAT(error_of([&] { root.at("a").at("b").at(1).number(); }),
               HasSubstr("n.json: /a/b/1: is a string; expected a number"));
-  EXPECT_THAT(error_of([&] { root.at("a").at("b").at(2).string(); }), HasSubstr("n.json: /a/b/2: is null; expected a string"));
-  EXPECT_THAT(error_of([&] { root.at("a").at("b").at(3); }), HasSubstr("n.json: /a/b: has 3 elements, no element 3"));
-  EXPECT_THAT(error_of([&] { root.at("s").at("x"); }), HasSubstr("n.json: /s: is a string; expected an object"));
-  EXPECT_THAT(error_of([&] { root.at("a").size(); }), HasSubstr("n.json: /a: is an object; expected an array"));
+  EXPECT_THAT(error_of([&] { root.at("a").at("b").at(2).string(); }),
+              HasSubstr("n.json: /a/b/2: is null; expected a string"));
+  EXPECT_THAT(error_of([&] { root.at("a").at("b").at(3); }),
+              HasSubstr("n.json: /a/b: has 3 elements, no element 3"));
+  EXPECT_THAT(error_of([&] { root.at("s").at("x"); }),
+              HasSubstr("n.json: /s: is a string; expected an object"));
+  EXPECT_THAT(error_of([&] { root.at("a").size(); }),
+              HasSubstr("n.json: /a: is an object; expected an array"));
   const nlohmann::json list = nlohmann::json::array({1});
   EXPECT_THAT(error_of([&] { JsonNode(list, "r.json").at("k"); }),
               HasSubstr("r.json: (the document): is an array; expected an object"));
 }
 
 TEST(JsonReader, TextIsValidJsonForAnyString) {
-  const nlohmann::ordered_json doc{{"bad", std::string("a\xff") + "b"}, {"nan", std::nan("")}, {"q", "\"\\\n"}};
+  const nlohmann::ordered_json doc{
+      {"bad", std::string("a\xff") + "b"}, {"nan", std::nan("")}, {"q", "\"\\\n"}};
   const std::string text = json_text(doc);
   EXPECT_EQ(text.back(), '\n');
   const nlohmann::json back = nlohmann::json::parse(text);
-  EXPECT_EQ(back["bad"], "a\xef\xbf\xbd" "b");  // U+FFFD
+  EXPECT_EQ(back["bad"],
+            "a\xef\xbf\xbd"
+            "b");  // U+FFFD
   EXPECT_TRUE(back["nan"].is_null());
   EXPECT_EQ(back["q"], "\"\\\n");
 }

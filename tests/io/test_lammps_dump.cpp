@@ -60,21 +60,34 @@ std::string frame_text(std::int64_t timestep, const std::vector<std::string>& co
       "4\nITEM: ATOMS{}\n",
       timestep, ps.size(), header);
   for (const auto& p : ps) {
-    const std::map<std::string, double> value{
-        {"id", static_cast<double>(p.id)}, {"type", 1}, {"x", p.x[0]}, {"y", p.x[1]},
-        {"z", p.x[2]}, {"radius", p.r}, {"diameter", 2 * p.r}, {"vx", p.v[0]},
-        {"vy", p.v[1]}, {"vz", p.v[2]}, {"omegax", p.w[0]}, {"omegay", p.w[1]},
-        {"omegaz", p.w[2]}, {"fx", 9.0}, {"density", 2500.0}, {"xs", (p.x[0] + 1) / 4},
-        {"ys", (p.x[1] + 2) / 4}, {"zs", p.x[2] / 4}};
+    const std::map<std::string, double> value{{"id", static_cast<double>(p.id)},
+                                              {"type", 1},
+                                              {"x", p.x[0]},
+                                              {"y", p.x[1]},
+                                              {"z", p.x[2]},
+                                              {"radius", p.r},
+                                              {"diameter", 2 * p.r},
+                                              {"vx", p.v[0]},
+                                              {"vy", p.v[1]},
+                                              {"vz", p.v[2]},
+                                              {"omegax", p.w[0]},
+                                              {"omegay", p.w[1]},
+                                              {"omegaz", p.w[2]},
+                                              {"fx", 9.0},
+                                              {"density", 2500.0},
+                                              {"xs", (p.x[0] + 1) / 4},
+                                              {"ys", (p.x[1] + 2) / 4},
+                                              {"zs", p.x[2] / 4}};
     std::string line;
-    for (const auto& c : cols) line += fmt::format("{}{:.17g}", line.empty() ? "" : " ", value.at(c));
+    for (const auto& c : cols)
+      line += fmt::format("{}{:.17g}", line.empty() ? "" : " ", value.at(c));
     out += line + "\n";
   }
   return out;
 }
 
-const std::vector<std::string> kStandard{"id", "type", "x", "y", "z", "vx", "vy", "vz",
-                                         "omegax", "omegay", "omegaz", "radius"};
+const std::vector<std::string> kStandard{"id", "type", "x",      "y",      "z",      "vx",
+                                         "vy", "vz",   "omegax", "omegay", "omegaz", "radius"};
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream os(path, std::ios::binary | std::ios::trunc);
@@ -117,8 +130,8 @@ std::string input_error(F&& f) {
 
 TEST(LammpsDump, ShuffledColumnsMapByName) {
   const auto ps = particles(5);
-  const std::vector<std::string> cols{"omegay", "radius", "vz", "z", "fx", "id", "omegax",
-                                      "x", "type", "vx", "y", "omegaz", "vy"};
+  const std::vector<std::string> cols{"omegay", "radius", "vz", "z", "fx",     "id", "omegax",
+                                      "x",      "type",   "vx", "y", "omegaz", "vy"};
   const auto path = temp_path("shuffled.dump");
   write_file(path, frame_text(1000, cols, ps));
   io::LammpsDumpReader reader({path});
@@ -171,8 +184,8 @@ TEST(LammpsDump, FramesAcrossFilesAreSortedAndARepeatedTimestepKeepsTheFirst) {
   // A restart: b's last timestep (1000) is written again as a's first.
   write_file(a, frame_text(1000, kStandard, particles(2, 9.0)) +
                     frame_text(2000, kStandard, particles(2)));
-  write_file(b, frame_text(500, kStandard, particles(3)) +
-                    frame_text(1000, kStandard, particles(3, 1.0)));
+  write_file(
+      b, frame_text(500, kStandard, particles(3)) + frame_text(1000, kStandard, particles(3, 1.0)));
   io::LammpsDumpReader reader({b, a});
   ASSERT_EQ(reader.frame_count(), 3u);
   EXPECT_EQ(reader.frames()[0].timestep, 500);
@@ -224,8 +237,8 @@ TEST(LammpsDump, OnlySomeVelocityColumnsIsAnError) {
 }
 
 TEST(LammpsDump, TooFewAtomLinesForTheAnnouncedCount) {
-  std::string text = frame_text(0, kStandard, particles(3)) + frame_text(5, kStandard,
-                                                                         particles(2));
+  std::string text =
+      frame_text(0, kStandard, particles(3)) + frame_text(5, kStandard, particles(2));
   text.replace(text.find("ITEM: NUMBER OF ATOMS\n3"), 23, "ITEM: NUMBER OF ATOMS\n4");
   const auto path = temp_path("fewer.dump");
   write_file(path, text);
@@ -281,8 +294,8 @@ TEST(LammpsDump, ShortLineNonPositiveRadiusAndRepeatedIdAreReportedTogether) {
 }
 
 TEST(LammpsDump, TruncatedDumpIsAnErrorUnlessAllowed) {
-  const std::string whole = frame_text(0, kStandard, particles(3)) +
-                            frame_text(100, kStandard, particles(5));
+  const std::string whole =
+      frame_text(0, kStandard, particles(3)) + frame_text(100, kStandard, particles(5));
   const auto path = temp_path("killed.dump");
   // Drop the last two of the 5 atom lines of timestep 100 (lines 22-26).
   write_file(path, whole.substr(0, whole.rfind('\n', whole.rfind('\n', whole.size() - 2) - 1)));
@@ -403,8 +416,8 @@ TEST(LammpsDumpImport, TimeFromTheTimeItemOrTheTimestepAndFailureLeavesNoFile) {
   EXPECT_DOUBLE_EQ(reader.frame(0).discharged_mass_kg, 0.0);
 
   // The second frame is bad: the file must not pass for a complete run.
-  std::string text = frame_text(0, kStandard, particles(2)) +
-                     frame_text(10, kStandard, particles(2));
+  std::string text =
+      frame_text(0, kStandard, particles(2)) + frame_text(10, kStandard, particles(2));
   text.replace(text.rfind("0.25"), 4, "abc");
   write_file(dump, text);
   const auto bad_out = temp_path("bad.h5");

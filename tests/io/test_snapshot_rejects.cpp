@@ -42,7 +42,8 @@ void write_run(const std::string& path, std::size_t frames, std::size_t particle
   io::RunInfo info;
   info.scenario_name = "rejects";
   io::SnapshotWriter w(path, info);
-  for (std::size_t k = 0; k < frames; ++k) w.write_frame(make_frame(particles, 0.1 * static_cast<double>(k)));
+  for (std::size_t k = 0; k < frames; ++k)
+    w.write_frame(make_frame(particles, 0.1 * static_cast<double>(k)));
 }
 
 // Opens every part of the file the way a stage would; the InputError text, or "".

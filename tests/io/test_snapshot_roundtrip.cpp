@@ -1,13 +1,12 @@
 // Snapshot file: what is written is read back exactly, frame by frame, with history and silo.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <limits>
-
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "silosense/io/errors.h"
 #include "silosense/io/snapshot_file.h"

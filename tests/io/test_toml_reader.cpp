@@ -68,7 +68,8 @@ TEST(TomlReader, UnknownTopLevelTable) {
 TEST(TomlReader, OutOfRangeNamesKeyValueAndRange) {
   auto p = read_all("[run]\nduration_s = -1\n");
   ASSERT_EQ(p.size(), 1u) << all(p);
-  EXPECT_THAT(p.lines()[0], HasSubstr("case.toml:2: 'run.duration_s': value -1 s is out of range; allowed: > 0"));
+  EXPECT_THAT(p.lines()[0],
+              HasSubstr("case.toml:2: 'run.duration_s': value -1 s is out of range; allowed: > 0"));
 }
 
 TEST(TomlReader, WrongTypeIsNamed) {
@@ -80,7 +81,8 @@ TEST(TomlReader, WrongTypeIsNamed) {
 TEST(TomlReader, MissingRequiredKeySaysWhereToAddIt) {
   auto p = read_all("[run]\nthreads = 1\n");
   ASSERT_EQ(p.size(), 1u) << all(p);
-  EXPECT_THAT(p.lines()[0], HasSubstr("missing key 'run.duration_s' (a number > 0, s); add it to [run]"));
+  EXPECT_THAT(p.lines()[0],
+              HasSubstr("missing key 'run.duration_s' (a number > 0, s); add it to [run]"));
 }
 
 TEST(TomlReader, BadChoiceListsAllowedValues) {
@@ -93,13 +95,15 @@ TEST(TomlReader, BadChoiceListsAllowedValues) {
 TEST(TomlReader, WordWhereNumberExpected) {
   auto p = read_all("[run]\nduration_s = 1\ntime_step_s = \"fast\"\n");
   ASSERT_EQ(p.size(), 1u) << all(p);
-  EXPECT_THAT(p.lines()[0], HasSubstr("\"fast\" is not allowed; give a number > 0 or one of: auto"));
+  EXPECT_THAT(p.lines()[0],
+              HasSubstr("\"fast\" is not allowed; give a number > 0 or one of: auto"));
 }
 
 TEST(TomlReader, IntegerRange) {
   auto p = read_all("[run]\nduration_s = 1\nthreads = 0\n");
   ASSERT_EQ(p.size(), 1u) << all(p);
-  EXPECT_THAT(p.lines()[0], HasSubstr("'run.threads': value 0 is out of range; allowed: integers in [1, 256]"));
+  EXPECT_THAT(p.lines()[0],
+              HasSubstr("'run.threads': value 0 is out of range; allowed: integers in [1, 256]"));
 }
 
 TEST(TomlReader, Vec3NeedsThreeNumbers) {
@@ -111,13 +115,15 @@ TEST(TomlReader, Vec3NeedsThreeNumbers) {
 TEST(TomlReader, ArrayOfTablesElementsAreIndexed) {
   auto p = read_all("[[particle]]\nradius = 0.01\n[[particle]]\nradius = 0\n");
   ASSERT_EQ(p.size(), 1u) << all(p);
-  EXPECT_THAT(p.lines()[0], HasSubstr("case.toml:4: 'particle[1].radius': value 0 m is out of range"));
+  EXPECT_THAT(p.lines()[0],
+              HasSubstr("case.toml:4: 'particle[1].radius': value 0 m is out of range"));
 }
 
 TEST(TomlReader, NamedTablesCarryTheirName) {
   auto p = read_all("[material.corn]\ndensity = 820\nfrictoin = 0.3\n");
   ASSERT_EQ(p.size(), 1u) << all(p);
-  EXPECT_THAT(p.lines()[0], HasSubstr("unknown key 'material.corn.frictoin' (did you mean 'friction'?)"));
+  EXPECT_THAT(p.lines()[0],
+              HasSubstr("unknown key 'material.corn.frictoin' (did you mean 'friction'?)"));
 }
 
 TEST(TomlReader, AllProblemsAreReportedTogether) {

@@ -48,7 +48,8 @@ inline io::HeightField make_field(const Surface& h, const std::string& name, int
       f.height_m[j * f.nx + i] = near ? h(x, y) : io::HeightField::kOutside;
     }
   }
-  f.reference_volume_m3 = exact_volume ? disk_integral(h, radius) : disk_integral(h, radius, 100, 180);
+  f.reference_volume_m3 =
+      exact_volume ? disk_integral(h, radius) : disk_integral(h, radius, 100, 180);
   f.scenario_name = "synthetic";
   f.frame_name = name;
   return f;

@@ -16,14 +16,15 @@ using silosense::test::quoted;
 using silosense::test::run_silosense;
 using silosense::test::temp_path;
 
-std::string write_surfaces(const std::string& name, std::vector<double> gates, double radius = testing::kRadius) {
+std::string write_surfaces(const std::string& name, std::vector<double> gates,
+                           double radius = testing::kRadius) {
   const std::string path = temp_path(name);
   surface::SurfaceWriter w(path, "synthetic-side", "none");
   int n = 0;
   for (double level : {0.35, 0.55}) {
     for (double g : gates) {
-      io::HeightField f = testing::make_field(testing::side_crater(level, 0.6, g), fmt::format("f{}", n++),
-                                              60, radius, false);
+      io::HeightField f = testing::make_field(testing::side_crater(level, 0.6, g),
+                                              fmt::format("f{}", n++), 60, radius, false);
       w.write_frame(f, surface::FrameVolume{});
     }
   }
@@ -34,16 +35,17 @@ TEST(OptimizeCli, OptimizeThenEvaluateTheWrittenLayouts) {
   const std::string train = write_surfaces("train.h5", {0.0, 1.0, 2.0, 3.0, 4.0, 5.0});
   const std::string test = write_surfaces("test.h5", {0.5, 2.5, 4.5});
   const std::string layouts = temp_path("layouts.json");
-  const auto opt = run_silosense(fmt::format("optimize {} --test {} --sensors 1-2 -q -o {}", quoted(train),
-                                             quoted(test), quoted(layouts)));
+  const auto opt = run_silosense(fmt::format("optimize {} --test {} --sensors 1-2 -q -o {}",
+                                             quoted(train), quoted(test), quoted(layouts)));
   ASSERT_EQ(opt.code, 0) << opt.err;
   EXPECT_NE(opt.out.find("optimized-k2"), std::string::npos) << opt.out;
   const std::vector<Layout> back = read_layout_file(layouts);
   ASSERT_EQ(back.size(), 4u);  // k = 1, 2, and the 1/6 D single and pair for comparison
   EXPECT_EQ(back[1].size(), 2u);
 
-  const auto ev = run_silosense(fmt::format("evaluate {} --train {} --layout {} --layout random:40 --sensors 2 --json",
-                                            quoted(test), quoted(train), quoted(layouts)));
+  const auto ev = run_silosense(
+      fmt::format("evaluate {} --train {} --layout {} --layout random:40 --sensors 2 --json",
+                  quoted(test), quoted(train), quoted(layouts)));
   ASSERT_EQ(ev.code, 0) << ev.err;
   // The layouts.json document with "random" appended; each entry's first key is its name, and
   // each held-out layout has a "test" block that opens with its value.
@@ -58,7 +60,8 @@ TEST(OptimizeCli, OptimizeThenEvaluateTheWrittenLayouts) {
     EXPECT_EQ(l["test"].begin().key(), "value");
   }
 
-  const auto table = run_silosense(fmt::format("evaluate {} --layout thesis-18 --estimator voronoi", quoted(train)));
+  const auto table = run_silosense(
+      fmt::format("evaluate {} --layout thesis-18 --estimator voronoi", quoted(train)));
   ASSERT_EQ(table.code, 0) << table.err;
   EXPECT_NE(table.out.find("thesis-18"), std::string::npos);
 }
@@ -72,7 +75,8 @@ TEST(OptimizeCli, BadInputExitsTwoWithTheReason) {
   };
   const std::vector<Case> cases{
       {fmt::format("optimize {} --sensors 0", quoted(train)), "--sensors '0'"},
-      {fmt::format("optimize {} --sensors 1-9 --spacing 1.0", quoted(train)), "cannot keep min_spacing_m"},
+      {fmt::format("optimize {} --sensors 1-9 --spacing 1.0", quoted(train)),
+       "cannot keep min_spacing_m"},
       {fmt::format("optimize {} {} -q", quoted(train), quoted(other)), "silo radius"},
       {fmt::format("optimize {} --estimator magic", quoted(train)), "valid estimators"},
       {fmt::format("evaluate {} --layout 1/5D", quoted(train)), "neither a layout file"},

@@ -19,8 +19,8 @@ using testing::bilinear_sampler;
 using testing::kRadius;
 using testing::make_field;
 
-constexpr EstimatorKind kAll[] = {EstimatorKind::kMeanHeight, EstimatorKind::kAreaWeighted,
-                                  EstimatorKind::kTin,        EstimatorKind::kConeFit,
+constexpr EstimatorKind kAll[] = {EstimatorKind::kMeanHeight,    EstimatorKind::kAreaWeighted,
+                                  EstimatorKind::kTin,           EstimatorKind::kConeFit,
                                   EstimatorKind::kLearnedLinear, EstimatorKind::kPod};
 
 Layout scattered(int k) {
@@ -43,7 +43,8 @@ TEST(EstimatorVerification, FlatSurfaceIsExactForEveryEstimator) {
     for (int k : {1, 2, 3, 5, 18}) {
       ObjectiveOptions o;
       o.estimator.kind = kind;
-      o.estimator.repose_angle_deg = 0.0;  // a repose slope on k = 1 assumes a cone, not a level bed
+      o.estimator.repose_angle_deg =
+          0.0;  // a repose slope on k = 1 assumes a cone, not a level bed
       const Objective obj(train, bilinear_sampler(), o);
       const Layout l = k == 18 ? thesis_eighteen_point(kRadius) : scattered(k);
       const Evaluation ev = obj.evaluate_on(l, std::vector<io::HeightField>{test});
@@ -80,7 +81,8 @@ TEST(EstimatorVerification, ConeFitIsExactOnCones) {
   two.sensors.push_back({0.5, 1.0});
   EXPECT_LT(obj.evaluate(two).current.max_abs, 1e-3);
 
-  std::vector<io::HeightField> one{make_field(testing::cone(0.3, std::tan(25.0 * std::numbers::pi / 180.0)), "funnel")};
+  std::vector<io::HeightField> one{
+      make_field(testing::cone(0.3, std::tan(25.0 * std::numbers::pi / 180.0)), "funnel")};
   const Objective obj1(one, bilinear_sampler(), o);
   EXPECT_LT(obj1.evaluate(center_point(kRadius)).current.max_abs, 1e-3);
 }
@@ -91,12 +93,16 @@ TEST(EstimatorVerification, LearnedRecoversAKnownLinearLaw) {
   const Layout l = thesis_three_point(kRadius);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.1, 0.9);
-  auto law = [](const std::vector<double>& h) { return 0.7 + 1.5 * h[0] - 0.4 * h[1] + 0.9 * h[2]; };
+  auto law = [](const std::vector<double>& h) {
+    return 0.7 + 1.5 * h[0] - 0.4 * h[1] + 0.9 * h[2];
+  };
   auto make = [&](int n) {
     std::vector<io::HeightField> out;
     for (int i = 0; i < n; ++i) {
       const double a = u(rng), b = u(rng) - 0.5, c = u(rng) - 0.5;
-      io::HeightField f = make_field([=](double x, double y) { return a + 0.3 * b * x + 0.3 * c * y + 0.2 * b * c * x * y; }, "rand", 40, kRadius, false);
+      io::HeightField f = make_field(
+          [=](double x, double y) { return a + 0.3 * b * x + 0.3 * c * y + 0.2 * b * c * x * y; },
+          "rand", 40, kRadius, false);
       std::vector<double> h;
       for (const SensorPosition& s : l.sensors) h.push_back(testing::bilinear(f, s.x_m(), s.y_m()));
       f.reference_volume_m3 = law(h);
@@ -138,15 +144,18 @@ TEST(EstimatorVerification, PodReconstructsHeldOutCones) {
 // carry the nearest reading, not the plane. On cones both are within 3 % with 18 points.
 TEST(EstimatorVerification, VoronoiAndTinOnPlanesAndCones) {
   std::vector<io::HeightField> planes;
-  for (double az : {0.0, 1.0, 2.5}) planes.push_back(make_field(testing::tilted_plane(0.5, 0.3, az), "p", 200));
+  for (double az : {0.0, 1.0, 2.5})
+    planes.push_back(make_field(testing::tilted_plane(0.5, 0.3, az), "p", 200));
   for (EstimatorKind kind : {EstimatorKind::kAreaWeighted, EstimatorKind::kTin}) {
     ObjectiveOptions o;
     o.estimator.kind = kind;
     const Objective obj(planes, bilinear_sampler(), o);
     const double tol = kind == EstimatorKind::kTin ? 1e-3 : 1e-9;
-    EXPECT_LT(obj.evaluate(thesis_eighteen_point(kRadius)).current.max_abs, tol) << estimator_name(kind);
+    EXPECT_LT(obj.evaluate(thesis_eighteen_point(kRadius)).current.max_abs, tol)
+        << estimator_name(kind);
     const Objective cones(testing::cone_set(200), bilinear_sampler(), o);
-    EXPECT_LT(cones.evaluate(thesis_eighteen_point(kRadius)).current.max_abs, 0.03) << estimator_name(kind);
+    EXPECT_LT(cones.evaluate(thesis_eighteen_point(kRadius)).current.max_abs, 0.03)
+        << estimator_name(kind);
   }
 }
 

@@ -71,9 +71,11 @@ TEST(Delaunay, CoversTheHullOfARingWithInteriorPoints) {
 
 TEST(Delaunay, RingOnlyIsTriangulated) {
   std::vector<Vec2> pts;
-  for (int j = 0; j < 16; ++j) pts.push_back({std::cos(2 * kPi * j / 16), std::sin(2 * kPi * j / 16)});
+  for (int j = 0; j < 16; ++j)
+    pts.push_back({std::cos(2 * kPi * j / 16), std::sin(2 * kPi * j / 16)});
   double area = 0.0;
-  for (const Triangle& t : delaunay(pts)) area += 0.5 * cross(pts[t[1]] - pts[t[0]], pts[t[2]] - pts[t[0]]);
+  for (const Triangle& t : delaunay(pts))
+    area += 0.5 * cross(pts[t[1]] - pts[t[0]], pts[t[2]] - pts[t[0]]);
   EXPECT_NEAR(area, 8.0 * std::sin(2 * kPi / 16), 1e-12);
 }
 

@@ -27,8 +27,8 @@ TEST(LayoutFile, RoundTripKeepsSensorsAndNames) {
                       testing::bilinear_sampler(), {});
   reports[0].train = obj.evaluate(reports[0].layout);
   reports[0].evaluations = 12;
-  const std::string json = layouts_to_json({"0.1", "mean", "max", "current", 1, 0, "direct-l", "bobyqa"},
-                                           reports, true);
+  const std::string json =
+      layouts_to_json({"0.1", "mean", "max", "current", 1, 0, "direct-l", "bobyqa"}, reports, true);
   const std::vector<Layout> back = parse_layouts_json(json, "mem");
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].name, "1/6D-pair");
@@ -49,7 +49,8 @@ TEST(LayoutFile, HandWrittenCartesianAndErrorsNameTheKey) {
     parse_layouts_json(outside, "l.json");
     FAIL();
   } catch (const io::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("l.json: layouts[0]: sensor 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("l.json: layouts[0]: sensor 0"), std::string::npos)
+        << e.what();
   }
   const std::string missing = R"({"format": "silosense-layouts", "version": 1, "layouts": [
       {"silo_radius_m": 0.8, "sensors": [{"r_m": 0.5}]}]})";
@@ -74,28 +75,36 @@ TEST(LayoutFile, MalformedFilesNameTheFileTheKeyAndWhatWasExpected) {
   const std::string head = R"({"format": "silosense-layouts", "version": 1, "layouts": )";
   EXPECT_THAT(layouts_error("{\"format\": 3", "bad.json"),
               HasSubstr("bad.json: not valid JSON: parse error at line 1, column 13"));
-  EXPECT_THAT(layouts_error("{\"format\": \"silosense-layouts\",\n \"version\": 1,\n \"layouts\": [}\n", "l.json"),
-              HasSubstr("l.json: not valid JSON: parse error at line 3, column 14"));
+  EXPECT_THAT(
+      layouts_error("{\"format\": \"silosense-layouts\",\n \"version\": 1,\n \"layouts\": [}\n",
+                    "l.json"),
+      HasSubstr("l.json: not valid JSON: parse error at line 3, column 14"));
   EXPECT_THAT(layouts_error(R"({"format": "other", "layouts": []})", "o.json"),
-              HasSubstr("o.json: not a layout file (key 'format' must be \"silosense-layouts\"; found \"other\")"));
+              HasSubstr("o.json: not a layout file (key 'format' must be \"silosense-layouts\"; "
+                        "found \"other\")"));
   EXPECT_THAT(layouts_error("[1, 2]", "a.json"), HasSubstr("a.json: not a layout file"));
   EXPECT_THAT(layouts_error(R"({"format": "silosense-layouts", "layouts": []})", "v.json"),
               HasSubstr("v.json: /version: key is missing; expected a number"));
   EXPECT_THAT(layouts_error(head + "[]}", "e.json"),
               HasSubstr("e.json: /layouts: is empty; expected at least one layout"));
-  EXPECT_THAT(layouts_error(head + "{}}", "o.json"), HasSubstr("o.json: /layouts: is an object; expected an array"));
+  EXPECT_THAT(layouts_error(head + "{}}", "o.json"),
+              HasSubstr("o.json: /layouts: is an object; expected an array"));
   EXPECT_THAT(layouts_error(head + R"([{"sensors": []}]})", "r.json"),
               HasSubstr("r.json: /layouts/0/silo_radius_m: key is missing; expected a number"));
   EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": "0.8", "sensors": []}]})", "s.json"),
               HasSubstr("s.json: /layouts/0/silo_radius_m: is a string; expected a number"));
   EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8}]})", "n.json"),
               HasSubstr("n.json: /layouts/0/sensors: key is missing; expected an array"));
-  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "name": 7, "sensors": []}]})", "k.json"),
-              HasSubstr("k.json: /layouts/0/name: is a number; expected a string"));
-  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [{"r_m": 0.5}]}]})", "m.json"),
-              HasSubstr("m.json: /layouts/0/sensors/0/theta_deg: key is missing; expected a number"));
-  EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [{"x_m": 0.1, "y_m": null}]}]})", "y.json"),
-              HasSubstr("y.json: /layouts/0/sensors/0/y_m: is null; expected a number"));
+  EXPECT_THAT(
+      layouts_error(head + R"([{"silo_radius_m": 0.8, "name": 7, "sensors": []}]})", "k.json"),
+      HasSubstr("k.json: /layouts/0/name: is a number; expected a string"));
+  EXPECT_THAT(
+      layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [{"r_m": 0.5}]}]})", "m.json"),
+      HasSubstr("m.json: /layouts/0/sensors/0/theta_deg: key is missing; expected a number"));
+  EXPECT_THAT(
+      layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [{"x_m": 0.1, "y_m": null}]}]})",
+                    "y.json"),
+      HasSubstr("y.json: /layouts/0/sensors/0/y_m: is null; expected a number"));
   EXPECT_THAT(layouts_error(head + R"([{"silo_radius_m": 0.8, "sensors": [7]}]})", "p.json"),
               HasSubstr("p.json: /layouts/0/sensors/0: is a number; expected an object"));
 }
@@ -105,10 +114,12 @@ TEST(LayoutFile, MalformedFilesNameTheFileTheKeyAndWhatWasExpected) {
 TEST(LayoutFile, DeepNestingIsAnErrorNotACrash) {
   const std::string deep = std::string(60000, '[') + std::string(60000, ']');
   EXPECT_THAT(layouts_error(deep, "deep.json"),
-              ::testing::HasSubstr("deep.json: not valid JSON: arrays and objects nest deeper than 256 levels"));
-  const std::string inside = R"({"format": "silosense-layouts", "version": 1, "extra": )" + deep +
-                             R"(, "layouts": []})";
-  EXPECT_THAT(layouts_error(inside, "deep.json"), ::testing::HasSubstr("nest deeper than 256 levels"));
+              ::testing::HasSubstr(
+                  "deep.json: not valid JSON: arrays and objects nest deeper than 256 levels"));
+  const std::string inside =
+      R"({"format": "silosense-layouts", "version": 1, "extra": )" + deep + R"(, "layouts": []})";
+  EXPECT_THAT(layouts_error(inside, "deep.json"),
+              ::testing::HasSubstr("nest deeper than 256 levels"));
   // 256 levels are fine (and then not a layout file).
   EXPECT_THAT(layouts_error(std::string(256, '[') + std::string(256, ']'), "ok.json"),
               ::testing::HasSubstr("ok.json: not a layout file"));
@@ -117,7 +128,8 @@ TEST(LayoutFile, DeepNestingIsAnErrorNotACrash) {
 TEST(RunSettings, ParsersAcceptTheDocumentedFormsOnly) {
   EXPECT_EQ(parse_sensor_range("3"), (std::pair<int, int>{3, 3}));
   EXPECT_EQ(parse_sensor_range("1-4"), (std::pair<int, int>{1, 4}));
-  for (const char* bad : {"0", "4-1", "a", "1-", ""}) EXPECT_THROW(parse_sensor_range(bad), io::InputError) << bad;
+  for (const char* bad : {"0", "4-1", "a", "1-", ""})
+    EXPECT_THROW(parse_sensor_range(bad), io::InputError) << bad;
   const ForbiddenZone z = parse_forbidden_zone("0.1,-0.2,0.05");
   EXPECT_DOUBLE_EQ(z.y_m, -0.2);
   EXPECT_THROW(parse_forbidden_zone("0,0"), io::InputError);

@@ -43,7 +43,8 @@ TEST(ErrorStats, P95OfAHundred) {
 }
 
 TEST(Aggregate, NamesRoundTripAndUnknownIsInputError) {
-  for (const char* n : {"mean", "rms", "max", "p95"}) EXPECT_EQ(aggregate_name(parse_aggregate(n)), n);
+  for (const char* n : {"mean", "rms", "max", "p95"})
+    EXPECT_EQ(aggregate_name(parse_aggregate(n)), n);
   EXPECT_THROW(parse_aggregate("median"), io::InputError);
 }
 
@@ -75,7 +76,8 @@ TEST(Objective, CapacityAndBothScales) {
 
 TEST(Objective, HeldOutSetUsesTrainingFit) {
   std::vector<io::HeightField> train, test;
-  for (double h : {0.2, 0.4, 0.6}) train.push_back(make_field([h](double, double) { return h; }, "t", 40));
+  for (double h : {0.2, 0.4, 0.6})
+    train.push_back(make_field([h](double, double) { return h; }, "t", 40));
   test.push_back(make_field([](double, double) { return 0.5; }, "held-out", 40));
   ObjectiveOptions o;
   o.estimator.kind = EstimatorKind::kLearnedLinear;
@@ -88,7 +90,8 @@ TEST(Objective, HeldOutSetUsesTrainingFit) {
 TEST(GateAngles, RotatingATiltedPlaneTurnsItsAzimuth) {
   const io::HeightField f = make_field(testing::tilted_plane(0.5, 0.2, 0.0), "tilt", 160);
   const io::HeightField g = rotated_about_axis(f, std::numbers::pi / 2);
-  const io::HeightField want = make_field(testing::tilted_plane(0.5, 0.2, std::numbers::pi / 2), "w", 160);
+  const io::HeightField want =
+      make_field(testing::tilted_plane(0.5, 0.2, std::numbers::pi / 2), "w", 160);
   EXPECT_EQ(g.reference_volume_m3, f.reference_volume_m3);
   for (double x : {-0.5, 0.0, 0.3}) {
     for (double y : {-0.4, 0.1, 0.6}) {

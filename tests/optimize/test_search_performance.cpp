@@ -1,4 +1,4 @@
-// Issue 6, "Performance": the search for k = 1..4 over 200 snapshots finishes in under 30 s on
+// The search for k = 1..4 over 200 snapshots finishes in under 30 s on
 // 2 cores. Synthetic side-discharge craters at 20 gate angles x 10 fill levels, 101x101 grids.
 #include <gtest/gtest.h>
 
@@ -46,7 +46,8 @@ TEST(SearchPerformance, GlobalAlgorithmsCompared) {
   std::vector<io::HeightField> set;
   for (double h0 : {0.35, 0.6}) {
     for (double phi : {0.0, 0.9, 2.1, 3.3, 4.4, 5.5}) {
-      set.push_back(testing::make_field(testing::side_crater(h0, 0.6, phi), "side", 100, testing::kRadius, false));
+      set.push_back(testing::make_field(testing::side_crater(h0, 0.6, phi), "side", 100,
+                                        testing::kRadius, false));
     }
   }
   for (const auto& c : testing::cone_set(100)) set.push_back(c);
@@ -54,13 +55,14 @@ TEST(SearchPerformance, GlobalAlgorithmsCompared) {
   for (int k : {2, 3}) {
     const double ring = obj.evaluate(ring_layout(testing::kRadius, k, 2.0 / 3.0)).value;
     std::printf("k=%d 1/6D ring: %.4f %%\n", k, 100 * ring);
-    for (GlobalAlgorithm g : {GlobalAlgorithm::kDirectL, GlobalAlgorithm::kCrs2, GlobalAlgorithm::kIsres,
-                              GlobalAlgorithm::kMlsl, GlobalAlgorithm::kNone}) {
+    for (GlobalAlgorithm g :
+         {GlobalAlgorithm::kDirectL, GlobalAlgorithm::kCrs2, GlobalAlgorithm::kIsres,
+          GlobalAlgorithm::kMlsl, GlobalAlgorithm::kNone}) {
       SearchOptions o;
       o.global = g;
       const SearchSummary s = search_layout(obj, k, o);
-      std::printf("k=%d %-8s + bobyqa: %.4f %%  %5d evaluations  %.3f s\n", k, algorithm_name(g).c_str(),
-                  100 * s.value, s.evaluations, s.wall_time_s);
+      std::printf("k=%d %-8s + bobyqa: %.4f %%  %5d evaluations  %.3f s\n", k,
+                  algorithm_name(g).c_str(), 100 * s.value, s.evaluations, s.wall_time_s);
       EXPECT_LE(s.value, ring + 1e-12) << algorithm_name(g);
     }
   }

@@ -48,7 +48,8 @@ TEST(SearchVerification, RediscoversOneSixthDOnCones) {
 // symmetric about the axis (same r, opposite azimuths); error < 0.1 %.
 TEST(SearchVerification, FindsASymmetricPairOnTiltedPlanes) {
   std::vector<io::HeightField> planes;
-  for (double az : {0.0, 0.7, 1.9, 3.0, 4.2}) planes.push_back(make_field(testing::tilted_plane(0.5, 0.3, az), "p", 160));
+  for (double az : {0.0, 0.7, 1.9, 3.0, 4.2})
+    planes.push_back(make_field(testing::tilted_plane(0.5, 0.3, az), "p", 160));
   const Objective obj(planes, bilinear_sampler(), {});
   SearchOptions o;
   o.start_from_heuristics = false;
@@ -113,7 +114,8 @@ TEST(SearchVerification, ConstraintsHoldAtTheOptimum) {
 // 60 degrees loses nothing (within 1e-3 of the free search), an axisymmetric set (cones) with
 // sensor 0 fixed still finds 1/6 D, and the callback can stop the search.
 TEST(SearchVerification, SymmetryOptionAndCallback) {
-  std::vector<io::HeightField> one{make_field(testing::side_crater(0.5, 0.6, 0.0), "side", 100, kRadius, false)};
+  std::vector<io::HeightField> one{
+      make_field(testing::side_crater(0.5, 0.6, 0.0), "side", 100, kRadius, false)};
   const Objective obj(at_gate_angles(one, even_angles(6)), bilinear_sampler(), {});
   SearchOptions o;
   const double free_value = search_layout(obj, 2, o).value;

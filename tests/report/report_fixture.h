@@ -8,11 +8,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "silosense/report/report.h"
 #include "silosense/io/version.h"
 #include "silosense/optimize/layout_file.h"
 #include "silosense/optimize/run_settings.h"
 #include "silosense/optimize/search.h"
+#include "silosense/report/report.h"
 #include "synthetic_run.h"
 
 namespace silosense::report {
@@ -21,10 +21,13 @@ class ReportFixture : public ::testing::Test {
  public:
   // One folder per process: ctest runs each test case as its own process, possibly in parallel.
   static std::filesystem::path work_dir() {
-    return std::filesystem::path(SILOSENSE_BINARY_DIR) / "tests" / ("report_work_" + std::to_string(::getpid()));
+    return std::filesystem::path(SILOSENSE_BINARY_DIR) / "tests" /
+           ("report_work_" + std::to_string(::getpid()));
   }
   // Where the browser test leaves the page it checked and its screenshot, for a person to look at.
-  static std::filesystem::path keep_dir() { return std::filesystem::path(SILOSENSE_BINARY_DIR) / "tests" / "report_browser"; }
+  static std::filesystem::path keep_dir() {
+    return std::filesystem::path(SILOSENSE_BINARY_DIR) / "tests" / "report_browser";
+  }
   static std::filesystem::path out_dir() { return work_dir() / "report"; }
   static std::string center_run() { return (work_dir() / "center.h5").string(); }
   static std::string side_run() { return (work_dir() / "side.h5").string(); }
@@ -65,8 +68,9 @@ class ReportFixture : public ::testing::Test {
       r.evaluations = s.evaluations;
       reports.push_back(std::move(r));
     }
-    optimize::LayoutFileHeader h{io::version_string(), "mean", "max", "current", run.objective->size(),
-                                 run.test.fields.size(), "direct-l", "bobyqa"};
+    optimize::LayoutFileHeader h{
+        io::version_string(),   "mean",     "max",   "current", run.objective->size(),
+        run.test.fields.size(), "direct-l", "bobyqa"};
     std::ofstream(layouts_json()) << optimize::layouts_to_json(h, reports);
   }
 

@@ -13,10 +13,10 @@
 
 namespace silosense::report::test {
 
-inline constexpr double kRadius = 0.3;       // silo radius [m]
-inline constexpr double kGrain = 0.015;      // grain radius [m]
-inline constexpr double kDensity = 1000.0;   // grain density [kg/m^3]
-inline constexpr double kOpenTime = 0.5;     // gate opens [s]
+inline constexpr double kRadius = 0.3;      // silo radius [m]
+inline constexpr double kGrain = 0.015;     // grain radius [m]
+inline constexpr double kDensity = 1000.0;  // grain density [kg/m^3]
+inline constexpr double kOpenTime = 0.5;    // gate opens [s]
 
 // Bed-top height [m] at (x, y) of frame f.
 using Profile = std::function<double(double x, double y, int f)>;
@@ -46,7 +46,9 @@ inline io::Frame lattice_frame(const Profile& top, int f, double time_s) {
   return frame;
 }
 
-inline double grain_mass() { return kDensity * 4.0 / 3.0 * std::numbers::pi * kGrain * kGrain * kGrain; }
+inline double grain_mass() {
+  return kDensity * 4.0 / 3.0 * std::numbers::pi * kGrain * kGrain * kGrain;
+}
 
 // Writes `path` with `frames` frames one second apart and a history every 0.1 s.
 // With `settle_clock`, the history starts with a settle phase on its own clock (0.1-0.9 s), and the
@@ -73,7 +75,10 @@ inline void write_run(const std::string& path, const std::string& name, const io
   }
   for (int f = 0; f < frames; ++f) {
     const double m0 = grain_mass() * static_cast<double>(all[static_cast<std::size_t>(f)].size());
-    const double m1 = f + 1 < frames ? grain_mass() * static_cast<double>(all[static_cast<std::size_t>(f + 1)].size()) : m0;
+    const double m1 =
+        f + 1 < frames
+            ? grain_mass() * static_cast<double>(all[static_cast<std::size_t>(f + 1)].size())
+            : m0;
     for (int s = 0; s < 10 && (s == 0 || f + 1 < frames); ++s) {
       const double t = f + 0.1 * s;
       io::HistorySample h;
@@ -83,7 +88,8 @@ inline void write_run(const std::string& path, const std::string& name, const io
       h.particles_inside = static_cast<std::int64_t>(h.mass_inside_kg / grain_mass());
       w.append_history(h);
     }
-    all[static_cast<std::size_t>(f)].discharged_mass_kg = grain_mass() * static_cast<double>(all[0].size() - all[static_cast<std::size_t>(f)].size());
+    all[static_cast<std::size_t>(f)].discharged_mass_kg =
+        grain_mass() * static_cast<double>(all[0].size() - all[static_cast<std::size_t>(f)].size());
     w.write_frame(all[static_cast<std::size_t>(f)]);
   }
 }
@@ -95,11 +101,14 @@ inline void write_center_run(const std::string& path) {
   g.size_x_m = 0.08;
   g.size_y_m = 0.08;
   g.open_time_s = kOpenTime;
-  write_run(path, "synthetic_center", g, [](double x, double y, int f) {
-    const double r = std::hypot(x, y) / kRadius;
-    if (f == 0) return 0.33 - 0.06 * r;
-    return 0.30 - 0.05 * f + 0.04 * f * (r - 2.0 / 3.0);
-  }, 4, true);
+  write_run(
+      path, "synthetic_center", g,
+      [](double x, double y, int f) {
+        const double r = std::hypot(x, y) / kRadius;
+        if (f == 0) return 0.33 - 0.06 * r;
+        return 0.30 - 0.05 * f + 0.04 * f * (r - 2.0 / 3.0);
+      },
+      4, true);
 }
 
 // Side discharge: a crater deepening over the gate at x = 0.2 m.

@@ -10,8 +10,8 @@
 #include <regex>
 #include <sstream>
 
-#include "silosense/report/report.h"
 #include "report_fixture.h"
+#include "silosense/report/report.h"
 
 namespace silosense::report {
 namespace {
@@ -26,13 +26,15 @@ TEST_F(ReportFixture, WritesEveryPromisedFile) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
     EXPECT_GT(fs::file_size(dir / f), 500u) << f;
   }
-  for (const char* id : {"scenarios", "volumes_s1", "volumes_s2", "levels_s1", "levels_s2", "layout_errors",
-                         "sensor_count", "random_layouts", "train_test", "positions"}) {
+  for (const char* id :
+       {"scenarios", "volumes_s1", "volumes_s2", "levels_s1", "levels_s2", "layout_errors",
+        "sensor_count", "random_layouts", "train_test", "positions"}) {
     EXPECT_TRUE(fs::exists(dir / "tables" / (std::string(id) + ".csv"))) << id;
     EXPECT_TRUE(fs::exists(dir / "tables" / (std::string(id) + ".json"))) << id;
   }
-  for (const char* id : {"discharge_s1", "maps_s1", "section_s1", "volume_s1", "discharge_s2", "maps_s2",
-                         "section_s2", "volume_s2", "sensor_count", "random_layouts", "train_test"}) {
+  for (const char* id :
+       {"discharge_s1", "maps_s1", "section_s1", "volume_s1", "discharge_s2", "maps_s2",
+        "section_s2", "volume_s2", "sensor_count", "random_layouts", "train_test"}) {
     EXPECT_TRUE(fs::exists(dir / "plots" / (std::string(id) + ".png"))) << id;
     EXPECT_TRUE(fs::exists(dir / "plots" / (std::string(id) + ".gp"))) << id;
   }
@@ -66,7 +68,8 @@ TEST_F(ReportFixture, HtmlIsSelfContained) {
   // Every src= and href= is a data URI or an anchor on the page.
   const std::regex ref(R"((src|href)=\"([^\"]{0,30}))");
   int images = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator();
+       ++it) {
     const std::string attr = (*it)[1], value = (*it)[2];
     if (attr == "src") {
       EXPECT_EQ(value.rfind("data:image/png;base64,", 0), 0u) << value;
@@ -81,8 +84,8 @@ TEST_F(ReportFixture, HtmlIsSelfContained) {
 
 TEST_F(ReportFixture, TablesHoldTheThesisAndOptimalLayouts) {
   const std::string volumes = read(out_dir() / "tables" / "volumes_s1.csv");
-  for (const char* label : {"18 points", "3 points", "2 points 1/6 D", "2 random points", "1 random point",
-                            "optimal k = 1", "optimal k = 2"}) {
+  for (const char* label : {"18 points", "3 points", "2 points 1/6 D", "2 random points",
+                            "1 random point", "optimal k = 1", "optimal k = 2"}) {
     EXPECT_THAT(volumes, HasSubstr(std::string(label) + ": V_est [m^3]")) << label;
     EXPECT_THAT(volumes, HasSubstr(std::string(label) + ": e [%]")) << label;
   }
@@ -109,7 +112,8 @@ TEST_F(ReportFixture, SummaryQuotesTheComputedNumbers) {
   EXPECT_GE(s.recommended_sensors, 1);
   EXPECT_FALSE(s.recommended_layout.empty());
   EXPECT_GT(s.one_sixth_d_error, 0.0);
-  // The single 1/6 D sensor is a candidate, so the advice is never more than the 1 point knee worse.
+  // The single 1/6 D sensor is a candidate, so the advice is never more than the 1 point knee
+  // worse.
   EXPECT_LE(s.recommended_error, s.one_sixth_d_error + 0.01);
   // The 1/6 D figure in the headline is the layout table's.
   const std::string errors = read(out_dir() / "tables" / "layout_errors.csv");

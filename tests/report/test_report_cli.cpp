@@ -34,8 +34,8 @@ int run_cli(std::vector<std::string> args) {
 TEST_F(ReportFixture, CommandWritesTheReportAndPrintsWhere) {
   const std::string dir = (work_dir() / "cli").string();
   testing::internal::CaptureStdout();
-  const int rc = run_cli({"report", center_run(), side_run(), "--layouts", layouts_json(), "-o", dir,
-                          "--random-draws", "200", "-q"});
+  const int rc = run_cli({"report", center_run(), side_run(), "--layouts", layouts_json(), "-o",
+                          dir, "--random-draws", "200", "-q"});
   const std::string out = testing::internal::GetCapturedStdout();
   EXPECT_EQ(rc, app::kExitOk);
   EXPECT_THAT(out, HasSubstr(std::filesystem::absolute(dir + "/index.html").string()));
@@ -46,7 +46,8 @@ TEST_F(ReportFixture, CommandWritesTheReportAndPrintsWhere) {
 TEST_F(ReportFixture, CommandTakesARelativeOutputFolder) {
   const auto cwd = std::filesystem::current_path();
   std::filesystem::current_path(work_dir());
-  const int rc = run_cli({"report", "center.h5", "-o", "relative/out", "--random-draws", "20", "-q"});
+  const int rc =
+      run_cli({"report", "center.h5", "-o", "relative/out", "--random-draws", "20", "-q"});
   std::filesystem::current_path(cwd);
   EXPECT_EQ(rc, app::kExitOk);
   EXPECT_TRUE(std::filesystem::exists(work_dir() / "relative" / "out" / "plots" / "maps_s1.png"));
@@ -54,8 +55,9 @@ TEST_F(ReportFixture, CommandTakesARelativeOutputFolder) {
 
 TEST_F(ReportFixture, CommandRejectsBadInputWithExit2) {
   testing::internal::CaptureStderr();
-  EXPECT_EQ(run_cli({"report", (work_dir() / "missing.h5").string(), "-o", (work_dir() / "x").string()}),
-            app::kExitBadInput);
+  EXPECT_EQ(
+      run_cli({"report", (work_dir() / "missing.h5").string(), "-o", (work_dir() / "x").string()}),
+      app::kExitBadInput);
   EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("missing.h5 does not exist"));
   EXPECT_EQ(run_cli({"report", center_run()}), app::kExitBadInput);  // no -o
 }
@@ -80,11 +82,13 @@ TEST_F(ReportFixture, OpensInHeadlessChromiumWithoutErrors) {
   fs::remove_all(keep_dir());
   fs::copy(out_dir(), keep_dir(), fs::copy_options::recursive);
   const fs::path shot = keep_dir() / "screenshot.png";
-  const std::string cmd = std::string(SILOSENSE_PYTHON) + " " + SILOSENSE_SOURCE_DIR + "/scripts/browser_test.py " +
-                          (keep_dir() / "index.html").string() + " --screenshot " + shot.string() + " 2>&1";
+  const std::string cmd = std::string(SILOSENSE_PYTHON) + " " + SILOSENSE_SOURCE_DIR +
+                          "/scripts/browser_test.py " + (keep_dir() / "index.html").string() +
+                          " --screenshot " + shot.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << cmd;
-  if (WEXITSTATUS(status) == 77) GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
+  if (WEXITSTATUS(status) == 77)
+    GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
   EXPECT_EQ(WEXITSTATUS(status), 0) << cmd;
   EXPECT_TRUE(fs::exists(shot));
 }

@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "silosense/report/beverloo.h"
 #include "document.h"
 #include "layouts_file_stats.h"
+#include "silosense/report/beverloo.h"
 #include "silosense/report/report.h"
 #include "table.h"
 
@@ -65,9 +65,12 @@ TEST(Table, CsvQuotesAndJsonNulls) {
   Table t{"t", "T", "caption", {{"name", "", ""}, {"v", "m", "g"}}, {}};
   t.add_row({Cell::str("a,\"b\""), Cell::num(std::nan(""), 2)});
   t.add_row({Cell::str("c"), Cell::num(1.23456, 2)});
-  EXPECT_EQ(t.to_csv(), "name,g: v [m]\n\"a,\"\"b\"\"\",\n" "c,1.23456\n");
+  EXPECT_EQ(t.to_csv(),
+            "name,g: v [m]\n\"a,\"\"b\"\"\",\n"
+            "c,1.23456\n");
   // The first row, parsed back: the quoted text and the NaN as null.
-  EXPECT_EQ(nlohmann::json::parse(t.to_json())["rows"][0], nlohmann::json::parse(R"(["a,\"b\"", null])"));
+  EXPECT_EQ(nlohmann::json::parse(t.to_json())["rows"][0],
+            nlohmann::json::parse(R"(["a,\"b\"", null])"));
   EXPECT_THAT(t.to_html(), HasSubstr("colspan=\"1\" class=\"group\">g</th>"));
   EXPECT_THAT(t.to_markdown(), HasSubstr("| c | 1.23 |"));
 }
@@ -80,7 +83,8 @@ TEST(Document, Base64KnownVectors) {
 }
 
 TEST(LayoutFileStats, ReadsTrainAndTestBlocks) {
-  const std::string doc = R"({"format": "silosense-layouts", "version": 1, "estimator": "mean", "objective": "max",
+  const std::string doc =
+      R"({"format": "silosense-layouts", "version": 1, "estimator": "mean", "objective": "max",
     "train_snapshots": 12, "test_snapshots": 4,
     "layouts": [{"name": "optimized-k1", "sensors": [],
       "train": {"value": 0.02, "relative_to_current": {"count": 12, "mean_abs": 0.01, "max_abs": 0.02, "p95": 0.019, "bias": -0.001}},
@@ -105,11 +109,16 @@ TEST(LayoutFileStats, ErrorsNameTheFileAndTheKey) {
     }
     return std::string("(no error)");
   };
-  EXPECT_THAT(error("{\"layouts\": [\n  {\"name\": }]}"), HasSubstr("l.json: not valid JSON: parse error at line 2"));
-  EXPECT_THAT(error("{\"estimator\": \"mean\"}"), HasSubstr("l.json: /layouts: key is missing; expected an array"));
-  EXPECT_THAT(error("{\"layouts\": 3}"), HasSubstr("l.json: /layouts: is a number; expected an array"));
-  EXPECT_THAT(error("{\"layouts\": [[]]}"), HasSubstr("l.json: /layouts/0: is an array; expected an object"));
-  EXPECT_THAT(error(std::string(300, '[') + std::string(300, ']')), HasSubstr("l.json: not valid JSON: arrays and objects nest deeper than 256"));
+  EXPECT_THAT(error("{\"layouts\": [\n  {\"name\": }]}"),
+              HasSubstr("l.json: not valid JSON: parse error at line 2"));
+  EXPECT_THAT(error("{\"estimator\": \"mean\"}"),
+              HasSubstr("l.json: /layouts: key is missing; expected an array"));
+  EXPECT_THAT(error("{\"layouts\": 3}"),
+              HasSubstr("l.json: /layouts: is a number; expected an array"));
+  EXPECT_THAT(error("{\"layouts\": [[]]}"),
+              HasSubstr("l.json: /layouts/0: is an array; expected an object"));
+  EXPECT_THAT(error(std::string(300, '[') + std::string(300, ']')),
+              HasSubstr("l.json: not valid JSON: arrays and objects nest deeper than 256"));
 }
 
 TEST(ReportOptions, NamesEveryProblem) {

@@ -1,4 +1,4 @@
-// The drop test of issue 3 as a generic scenario file, run through run_scenario into a snapshot
+// The drop test as a generic scenario file, run through run_scenario into a snapshot
 // file and read back: the rebound speed stored in the last frame against the analytic
 // restitution of the linear model, within 1 %.
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "silosense/scenario/scenario.h"
 #include "silosense/io/snapshot_file.h"
+#include "silosense/scenario/scenario.h"
 
 namespace silosense::scenario {
 using namespace silosense::dem;
@@ -71,4 +71,4 @@ TEST(ScenarioDrop, ClampedDefaultGivesTheClampedRestitution) {
 }
 
 }  // namespace
-}  // namespace silosense::dem
+}  // namespace silosense::scenario

@@ -1,7 +1,7 @@
 // Angle of repose of corn (label verification: about 25 s on one core).
 // The heap preset (data/scenarios/repose_corn.toml, corn of the thesis'
 // Table 5.3 with EPSD rolling resistance, poured from a central spout onto a flat floor, no
-// gate) must stand at corn's 20-28 degrees (issue 4), measured from its free surface the way
+// gate) must stand at corn's 20-28 degrees, measured from its free surface the way
 // bench/repose does (surface::measure_heap_angle): a height field of the settled heap, binned by
 // radius, and a least-squares line through the flank where the binned height is between 20 % and
 // 80 % of the peak.
@@ -10,10 +10,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "silosense/scenario/silo_run.h"
-#include "silosense/io/snapshot_file.h"
-#include "silosense/surface/heap_angle.h"
 #include "preset_text.h"
+#include "silosense/io/snapshot_file.h"
+#include "silosense/scenario/silo_run.h"
+#include "silosense/surface/heap_angle.h"
 
 namespace dem = silosense::dem;
 namespace scenario = silosense::scenario;
@@ -44,7 +44,7 @@ TEST(Repose, CornHeapStandsAtCornsAngleOfRepose) {
   const auto f = reader.frame(reader.frame_count() - 1);
   const double R = reader.info().silo->radius_m;
   const auto heap = silosense::surface::measure_heap_angle(f, *reader.info().silo);
-  // Reference: shelled corn, 20-28 degrees (issue 4). Tolerance: the range itself; the fit's
+  // Reference: shelled corn, 20-28 degrees. Tolerance: the range itself; the fit's
   // own scatter is about 1 degree on this heap.
   EXPECT_GE(heap.angle_deg, 20.0) << "flank " << heap.flank_in_m << "-" << heap.flank_out_m;
   EXPECT_LE(heap.angle_deg, 28.0) << "flank " << heap.flank_in_m << "-" << heap.flank_out_m;
@@ -54,7 +54,7 @@ TEST(Repose, CornHeapStandsAtCornsAngleOfRepose) {
   EXPECT_GT(heap.points, 1000u);
   EXPECT_LT(heap.toe_m, R - 2 * 0.05) << "the heap reaches the wall";
   RecordProperty("angle_deg", std::to_string(heap.angle_deg));
-  std::cout << "angle of repose " << heap.angle_deg << " deg, peak " << heap.peak_m
-            << " m, flank " << heap.flank_in_m << "-" << heap.flank_out_m << " m, toe "
-            << heap.toe_m << " m, " << f.size() << " grains\n";
+  std::cout << "angle of repose " << heap.angle_deg << " deg, peak " << heap.peak_m << " m, flank "
+            << heap.flank_in_m << "-" << heap.flank_out_m << " m, toe " << heap.toe_m << " m, "
+            << f.size() << " grains\n";
 }

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "silosense/scenario/silo_run.h"
-#include "silosense/io/snapshot_file.h"
 #include "preset_text.h"
+#include "silosense/io/snapshot_file.h"
+#include "silosense/scenario/silo_run.h"
 
 namespace dem = silosense::dem;
 namespace scenario = silosense::scenario;
@@ -69,7 +69,8 @@ TEST(SiloRun, CentreDischargeConservesMassAndWritesFrames) {
   // packing, a little more near the wall (Scott & Kilgour 1969; wall effect at D/d = 10).
   EXPECT_GT(s.bed_porosity, 0.33);
   EXPECT_LT(s.bed_porosity, 0.55);
-  EXPECT_THAT(s.end, ::testing::AnyOf(scenario::DischargeEnd::kStopFraction, scenario::DischargeEnd::kStalled));
+  EXPECT_THAT(s.end, ::testing::AnyOf(scenario::DischargeEnd::kStopFraction,
+                                      scenario::DischargeEnd::kStalled));
   io::SnapshotReader reader(r.path);
   ASSERT_GE(reader.frame_count(), 3u);
   EXPECT_DOUBLE_EQ(reader.frames().front().time_s, 0.0);

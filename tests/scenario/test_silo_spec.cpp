@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "preset_text.h"
 #include "silosense/scenario/silo_run.h"
 #include "silosense/scenario/silo_spec.h"
-#include "preset_text.h"
 
 namespace dem = silosense::dem;
 namespace scenario = silosense::scenario;
@@ -38,9 +38,9 @@ std::string problems_of(const std::string& text) {
 
 TEST(SiloSpec, EveryPresetParses) {
   for (const char* name :
-       {"small_center", "small_side", "small_side_holdout", "thesis_model1", "thesis_model2", "thesis_model3",
-        "thesis_model1_calibrated", "thesis_model2_calibrated", "thesis_model3_calibrated",
-        "thesis_model3_printed_gate"}) {
+       {"small_center", "small_side", "small_side_holdout", "thesis_model1", "thesis_model2",
+        "thesis_model3", "thesis_model1_calibrated", "thesis_model2_calibrated",
+        "thesis_model3_calibrated", "thesis_model3_printed_gate"}) {
     EXPECT_EQ(problems_of(preset(name)), "") << name;
   }
 }
@@ -73,7 +73,8 @@ TEST(SiloSpec, GateCheckUsesTheExpandedRadii) {
   EXPECT_THAT(m1.silo.warnings[0], HasSubstr("2.7 diameters of the largest grain (0.0375 m"));
   EXPECT_THAT(m1.silo.warnings[0], HasSubstr("radius_max x 1.56 from the radius expansion"));
   for (const char* name : {"small_center", "small_side", "thesis_model3"})
-    EXPECT_TRUE(scenario::parse_silo_scenario(preset(name), "p.toml").silo.warnings.empty()) << name;
+    EXPECT_TRUE(scenario::parse_silo_scenario(preset(name), "p.toml").silo.warnings.empty())
+        << name;
 }
 
 struct BadCase {
@@ -107,7 +108,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"PorosityTooHigh", "porosity = 0.45", "porosity = 0.97", "in (0.26, 0.95)"},
         BadCase{"UnknownSiloKey", "diameter = 0.6", "diameter = 0.6\ndiamter = 0.6",
                 "unknown key 'silo.diamter' (did you mean 'diameter'?)"},
-        BadCase{"UnknownTable", "[settle]", "[setle]", "unknown key 'setle' (did you mean 'settle'?)"},
+        BadCase{"UnknownTable", "[settle]", "[setle]",
+                "unknown key 'setle' (did you mean 'settle'?)"},
         BadCase{"NegativeDiameter", "diameter = 0.6", "diameter = -0.6",
                 "'silo.diameter': value -0.6 m is out of range; allowed: > 0"},
         BadCase{"MissingHeight", "height = 0.5\n", "\n", "missing key 'silo.height'"},
@@ -159,6 +161,6 @@ TEST(SiloSpec, GateGeometryHelpers) {
 TEST(SiloProgress, EtaCountsOnlyThisProcessesPartOfThePhase) {
   EXPECT_NEAR(scenario::phase_eta_s(10.0, 0.03, 12.03, 40.0), (40.0 - 12.03) / 0.003, 1e-6);
   EXPECT_NEAR(scenario::phase_eta_s(5.0, 2.0, 2.0, 10.0), 20.0, 1e-12);  // a run from the start
-  EXPECT_LT(scenario::phase_eta_s(10.0, 0.0, 12.0, 40.0), 0.0);           // no rate yet
-  EXPECT_LT(scenario::phase_eta_s(10.0, 1.0, 40.0, 40.0), 0.0);           // at the limit
+  EXPECT_LT(scenario::phase_eta_s(10.0, 0.0, 12.0, 40.0), 0.0);          // no rate yet
+  EXPECT_LT(scenario::phase_eta_s(10.0, 1.0, 40.0, 40.0), 0.0);          // at the limit
 }

@@ -31,15 +31,16 @@ TriaxialResult lattice_run(double friction) {
   const double r = 0.05, k = 1.0e7, R = 0.5;
   const int n = 8;
   SystemSpec spec;
-  spec.materials = {linear_material("grain", 2.0 * k, 0.0, friction, 1000.0),
-                    linear_material("platen", std::numeric_limits<double>::infinity(), 0.0,
-                                    friction)};
+  spec.materials = {
+      linear_material("grain", 2.0 * k, 0.0, friction, 1000.0),
+      linear_material("platen", std::numeric_limits<double>::infinity(), 0.0, friction)};
   for (int i = -5; i <= 5; ++i)
     for (int j = -5; j <= 5; ++j) {
       const double x = 2.0 * r * i, y = 2.0 * r * j;
       if (std::hypot(x, y) + r > R - 0.01) continue;
       for (int m = 0; m < n; ++m)
-        spec.particles.push_back(testing::sphere(Vec3(x, y, r + 2.0 * r * m), Vec3::Zero(), r, "grain"));
+        spec.particles.push_back(
+            testing::sphere(Vec3(x, y, r + 2.0 * r * m), Vec3::Zero(), r, "grain"));
     }
   const double L = 2.0 * r * n;
   spec.walls = {testing::plane(Vec3::Zero(), Vec3::UnitZ(), "platen", "bottom"),
@@ -138,9 +139,11 @@ TEST(Triaxial, BondsStiffenTheSampleAndBreakUnderLoad) {
     text.replace(text.find("time_step_safety = 0.5"), 22,
                  "time_step_safety = 0.2\ncontact_model = \"" + model + "\"");
     const std::string pe = "friction = 0.5\n[material.platen]";
-    text.replace(text.find(pe), pe.size(),
-                 fmt::format("friction = 0.5\nbond_normal_strength = {0}\nbond_shear_strength = {0}\n"
-                             "[material.platen]", strength));
+    text.replace(
+        text.find(pe), pe.size(),
+        fmt::format("friction = 0.5\nbond_normal_strength = {0}\nbond_shear_strength = {0}\n"
+                    "[material.platen]",
+                    strength));
     text.replace(text.find("strain_path = [0.003, 0.0015, 0.004]"), 37, "strain_path = [0.004]");
     TriaxialOptions serial;
     serial.threads = 1;
@@ -149,13 +152,15 @@ TEST(Triaxial, BondsStiffenTheSampleAndBreakUnderLoad) {
   const auto plain = run("linear_pfc", 0.0);
   const auto weak = run("linear_pfc+bond", 2.0e3);
   const auto strong = run("linear_pfc+bond", 1.0e6);
-  std::printf("peak sigma_d: unbonded %.4g kPa, bonds 2 kN %.4g kPa (%zu of %zu intact), "
-              "bonds 1 MN %.4g kPa (%zu of %zu intact)\n",
-              1e-3 * plain.peak_deviatoric_stress_pa, 1e-3 * weak.peak_deviatoric_stress_pa,
-              weak.bonds_intact, weak.bonds_formed, 1e-3 * strong.peak_deviatoric_stress_pa,
-              strong.bonds_intact, strong.bonds_formed);
+  std::printf(
+      "peak sigma_d: unbonded %.4g kPa, bonds 2 kN %.4g kPa (%zu of %zu intact), "
+      "bonds 1 MN %.4g kPa (%zu of %zu intact)\n",
+      1e-3 * plain.peak_deviatoric_stress_pa, 1e-3 * weak.peak_deviatoric_stress_pa,
+      weak.bonds_intact, weak.bonds_formed, 1e-3 * strong.peak_deviatoric_stress_pa,
+      strong.bonds_intact, strong.bonds_formed);
   EXPECT_EQ(plain.bonds_formed, 0u);
-  EXPECT_GT(strong.bonds_formed, plain.particles);  // a consolidated sample has > 2 contacts per grain
+  EXPECT_GT(strong.bonds_formed,
+            plain.particles);  // a consolidated sample has > 2 contacts per grain
   EXPECT_EQ(strong.bonds_intact, strong.bonds_formed);
   EXPECT_GT(weak.bonds_formed, 0u);
   EXPECT_LT(weak.bonds_intact, weak.bonds_formed);
@@ -202,4 +207,4 @@ TEST(Triaxial, IdenticalForOneAndTwoThreads) {
 }
 
 }  // namespace
-}  // namespace silosense::dem
+}  // namespace silosense::scenario

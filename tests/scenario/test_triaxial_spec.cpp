@@ -4,8 +4,8 @@
 #include <string>
 
 #include "preset_text.h"
-#include "silosense/scenario/triaxial.h"
 #include "silosense/io/errors.h"
+#include "silosense/scenario/triaxial.h"
 
 namespace silosense::scenario {
 using namespace silosense::dem;
@@ -25,7 +25,8 @@ ks = 1.0e8
 
 TEST(TriaxialSpec, DefaultsAreTheThesisTest) {
   const auto s = parse_triaxial_scenario(
-      std::string(kMaterials) + "[triaxial]\nmaterial = \"pe\"\nwall_material = \"platen\"\n", "t.toml");
+      std::string(kMaterials) + "[triaxial]\nmaterial = \"pe\"\nwall_material = \"platen\"\n",
+      "t.toml");
   EXPECT_EQ(s.sample.height_m, 4.0);
   EXPECT_EQ(s.sample.diameter_m, 2.0);
   EXPECT_EQ(s.sample.particles, 8615);
@@ -59,7 +60,8 @@ TEST(TriaxialSpec, BadInputNamesEveryProblem) {
 // The loading-fit window and the bond presets: values reach the scenario, a bad window and a
 // negative bond strength name the key.
 TEST(TriaxialSpec, LoadingWindowAndBonds) {
-  const std::string base = std::string(kMaterials) + "[triaxial]\nmaterial = \"pe\"\nwall_material = \"platen\"\n";
+  const std::string base =
+      std::string(kMaterials) + "[triaxial]\nmaterial = \"pe\"\nwall_material = \"platen\"\n";
   auto s = parse_triaxial_scenario(base + "loading_fit_window = [0.001, 0.002]\n", "t.toml");
   EXPECT_EQ(s.loading.loading_fit_from, 0.001);
   EXPECT_EQ(s.loading.loading_fit_to, 0.002);
@@ -85,4 +87,4 @@ TEST(TriaxialSpec, LoadingWindowAndBonds) {
 }
 
 }  // namespace
-}  // namespace silosense::dem
+}  // namespace silosense::scenario

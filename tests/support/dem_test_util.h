@@ -11,8 +11,8 @@ namespace silosense::dem::testing {
 
 // Prints a measured value beside its reference, so that `ctest -V` shows the figures.
 inline void report(const std::string& what, double measured, double reference) {
-  std::printf("[ measured ] %s: %.6g (reference %.6g, rel. error %.3g %%)\n", what.c_str(), measured,
-              reference, 100.0 * (measured / reference - 1.0));
+  std::printf("[ measured ] %s: %.6g (reference %.6g, rel. error %.3g %%)\n", what.c_str(),
+              measured, reference, 100.0 * (measured / reference - 1.0));
 }
 
 inline Material linear_material(std::string name, double kn, double damping, double friction = 0.0,
@@ -78,7 +78,8 @@ CollisionRecord record_collision(Engine& engine, Gap&& gap, long max_steps) {
     engine.step();
     const double g = gap(engine);
     const double t = engine.time_s();
-    if (g_prev >= 0.0 && g < 0.0 && rec.start_s < 0.0) rec.start_s = t_prev + (t - t_prev) * g_prev / (g_prev - g);
+    if (g_prev >= 0.0 && g < 0.0 && rec.start_s < 0.0)
+      rec.start_s = t_prev + (t - t_prev) * g_prev / (g_prev - g);
     if (rec.start_s >= 0.0) {
       rec.max_overlap = std::max(rec.max_overlap, -g);
       rec.max_force = std::max(rec.max_force, engine.max_contact_force());

@@ -6,7 +6,7 @@ silosense_test(surface_unit_tests
   SOURCES test_sensors.cpp test_bad_input.cpp test_surface_file.cpp
   LIBS silosense::surface
   LABEL unit)
-# The two subcommands of issue 5, compiled from apps/src without the rest of the CLI.
+# The two subcommands, compiled from apps/src without the rest of the CLI.
 silosense_test(surface_command_tests
   SOURCES test_commands.cpp ${PROJECT_SOURCE_DIR}/apps/src/cmd_volume.cpp
           ${PROJECT_SOURCE_DIR}/apps/src/cmd_sensors.cpp ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp

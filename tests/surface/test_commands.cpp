@@ -73,8 +73,8 @@ TEST_F(Commands, VolumeWritesSurfacesMeshesAndJson) {
   EXPECT_TRUE(std::filesystem::exists(dir_ / "mesh" / "frame_000000.ply"));
 
   ::testing::internal::CaptureStdout();
-  const int rc2 = run({"sensors", out, "--at", "0,0", "--at", "0.05,30", "--type", "plumb-bob",
-                       "--json"});
+  const int rc2 =
+      run({"sensors", out, "--at", "0,0", "--at", "0.05,30", "--type", "plumb-bob", "--json"});
   const std::string readings = ::testing::internal::GetCapturedStdout();
   ASSERT_EQ(rc2, app::kExitOk) << readings;
   EXPECT_THAT(readings, HasSubstr("\"valid\": true"));

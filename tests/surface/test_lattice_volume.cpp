@@ -47,7 +47,7 @@ MonteCarlo monte_carlo_envelope(const io::Frame& frame, double wall, int n) {
 
 TEST(LatticeVolume, HeightFieldVolumeMatchesMonteCarloEnvelope) {
   // An FCC lattice turned by 0.35 rad under a tilted top. Reference: Monte Carlo integral of the
-  // envelope, 200,000 points (standard error printed, about 0.05 %). Tolerance 0.2 % (issue 5)
+  // envelope, 200,000 points (standard error printed, about 0.05 %). Tolerance 0.2 %
   // at the default spacing, a quarter of the smallest radius.
   const double wall = 0.15, r = 0.01;
   const io::Frame frame = test::fcc_bed(wall, r, 0.12, 0.15, 0.0, 1, 0.0, 0.35);
@@ -55,10 +55,11 @@ TEST(LatticeVolume, HeightFieldVolumeMatchesMonteCarloEnvelope) {
   const MonteCarlo mc = monte_carlo_envelope(frame, wall, 200000);
   const double err = std::abs(s.volume.tin_volume_m3 - mc.volume) / mc.volume;
   const double env_err = std::abs(s.volume.envelope_volume_m3 - mc.volume) / mc.volume;
-  std::printf("[ measured ] %zu spheres: TIN %.6g m3 (error %.3f %%), stratified envelope %.6g m3 "
-              "(error %.3f %%), Monte Carlo %.6g +- %.2g m3\n", frame.size(),
-              s.volume.tin_volume_m3, 100.0 * err, s.volume.envelope_volume_m3, 100.0 * env_err,
-              mc.volume, mc.standard_error);
+  std::printf(
+      "[ measured ] %zu spheres: TIN %.6g m3 (error %.3f %%), stratified envelope %.6g m3 "
+      "(error %.3f %%), Monte Carlo %.6g +- %.2g m3\n",
+      frame.size(), s.volume.tin_volume_m3, 100.0 * err, s.volume.envelope_volume_m3,
+      100.0 * env_err, mc.volume, mc.standard_error);
   EXPECT_LT(err, 2e-3);
   EXPECT_LT(env_err, 2e-3);
 }
@@ -73,9 +74,10 @@ TEST(LatticeVolume, DisorderedBedMatchesMonteCarloEnvelope) {
   const MonteCarlo mc = monte_carlo_envelope(frame, wall, 1000000);
   const double err = std::abs(s.volume.tin_volume_m3 - mc.volume) / mc.volume;
   const double env_err = std::abs(s.volume.envelope_volume_m3 - mc.volume) / mc.volume;
-  std::printf("[ measured ] disordered bed: TIN error %.3f %%, stratified envelope error %.3f %% "
-              "(Monte Carlo standard error %.3f %%)\n", 100.0 * err, 100.0 * env_err,
-              100.0 * mc.standard_error / mc.volume);
+  std::printf(
+      "[ measured ] disordered bed: TIN error %.3f %%, stratified envelope error %.3f %% "
+      "(Monte Carlo standard error %.3f %%)\n",
+      100.0 * err, 100.0 * env_err, 100.0 * mc.standard_error / mc.volume);
   EXPECT_LT(err, 2e-3);
   EXPECT_LT(env_err, 2e-3);
 }
@@ -91,8 +93,9 @@ TEST(LatticeVolume, GridAlignedLatticeIsTheTinWorstCase) {
   const MonteCarlo mc = monte_carlo_envelope(frame, wall, 200000);
   const double err = (s.volume.tin_volume_m3 - mc.volume) / mc.volume;
   const double env_err = std::abs(s.volume.envelope_volume_m3 - mc.volume) / mc.volume;
-  std::printf("[ measured ] aligned lattice: TIN error %.3f %%, stratified envelope error %.3f %%\n",
-              100.0 * err, 100.0 * env_err);
+  std::printf(
+      "[ measured ] aligned lattice: TIN error %.3f %%, stratified envelope error %.3f %%\n",
+      100.0 * err, 100.0 * env_err);
   EXPECT_LT(env_err, 2e-3);
   EXPECT_LT(std::abs(err), 2e-2);
 }
@@ -120,9 +123,11 @@ TEST(LatticeVolume, FccPorosityInMeasurementSpheres) {
   const io::Frame frame = test::fcc_bed(wall, r, 0.7);
   const FrameSurface s = analyse_frame(frame, test::silo(wall));
   const double exact = 1.0 - kPi / (3.0 * std::sqrt(2.0));
-  std::printf("[ measured ] porosity %.5f in %zu spheres (exact %.5f); particle volume %.5g, "
-              "TIN %.5g m3\n", s.volume.porosity, s.volume.measurement_spheres, exact,
-              s.volume.particle_volume_m3, s.volume.tin_volume_m3);
+  std::printf(
+      "[ measured ] porosity %.5f in %zu spheres (exact %.5f); particle volume %.5g, "
+      "TIN %.5g m3\n",
+      s.volume.porosity, s.volume.measurement_spheres, exact, s.volume.particle_volume_m3,
+      s.volume.tin_volume_m3);
   ASSERT_GT(s.volume.measurement_spheres, 0u);
   EXPECT_NEAR(s.volume.porosity, exact, 0.01);
   // The two references agree within the wall's extra porosity and the rough top (a few %).

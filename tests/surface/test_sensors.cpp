@@ -47,8 +47,8 @@ TEST(Sensors, LaserOnSpheresIsTheExactRayHit) {
 TEST(Sensors, PlumbBobReadsTheHighestPointOfItsFootprint) {
   // Heap h = 1 - 0.5 r on a grid of 0.01: a disc of radius 0.1005 centred at r = 0.3 reads the
   // node nearest the axis, at r = 0.2: 0.9.
-  const io::HeightField f =
-      sample_height_field(1.0, 0.01, [](double x, double y) { return 1.0 - 0.5 * std::hypot(x, y); });
+  const io::HeightField f = sample_height_field(
+      1.0, 0.01, [](double x, double y) { return 1.0 - 0.5 * std::hypot(x, y); });
   SensorSpec s = sensor(SensorType::kPlumbBob, 0.3, 0.0);
   s.footprint_radius_m = 0.1005;
   const Reading r = read_sensor(s, f);
@@ -128,8 +128,8 @@ TEST(Sensors, RadarConeStraddlingTheWallIsClipped) {
 TEST(Sensors, RadarOnSpheresMatchesBruteForce) {
   // Reference: the nearest of 2,000 x 1,000 points on each sphere that lie inside the cone.
   io::Frame frame;
-  test::add_particle(frame, 0.25, 0.05, 0.6, 0.08);   // centre outside the cone, rim inside
-  test::add_particle(frame, -0.05, 0.0, 0.3, 0.05);   // inside the cone, farther
+  test::add_particle(frame, 0.25, 0.05, 0.6, 0.08);  // centre outside the cone, rim inside
+  test::add_particle(frame, -0.05, 0.0, 0.3, 0.05);  // inside the cone, farther
   const ParticleBed bed(frame, test::silo(1.0));
   SensorSpec s = sensor(SensorType::kRadar, 0.0, 0.0);
   s.beam_half_angle_rad = 6.0 * kPi / 180.0;
@@ -144,7 +144,8 @@ TEST(Sensors, RadarOnSpheresMatchesBruteForce) {
         const double y = c[1] + frame.radius[k] * std::sin(th) * std::sin(phi);
         const double z = c[2] + frame.radius[k] * std::cos(th);
         const double d = std::sqrt(x * x + y * y + (2.0 - z) * (2.0 - z));
-        if (std::hypot(x, y) <= (2.0 - z) * std::tan(s.beam_half_angle_rad)) best = std::min(best, d);
+        if (std::hypot(x, y) <= (2.0 - z) * std::tan(s.beam_half_angle_rad))
+          best = std::min(best, d);
       }
   }
   EXPECT_LE(2.0 - r.level_m, best + 1e-12);

@@ -44,8 +44,10 @@ TEST(SurfaceFile, RoundTripKeepsGridNaNAndAttributes) {
   EXPECT_EQ(f.scenario_name, "lattice");
   EXPECT_EQ(f.frame_name, "000003");
   for (std::size_t p = 0; p < f.height_m.size(); ++p) {
-    if (std::isnan(s.field.height_m[p])) EXPECT_TRUE(std::isnan(f.height_m[p]));
-    else EXPECT_EQ(f.height_m[p], s.field.height_m[p]);
+    if (std::isnan(s.field.height_m[p]))
+      EXPECT_TRUE(std::isnan(f.height_m[p]));
+    else
+      EXPECT_EQ(f.height_m[p], s.field.height_m[p]);
   }
   std::filesystem::remove(path);
 }
@@ -67,8 +69,10 @@ TEST(SurfaceFile, PlyHasTheMeshCounts) {
   std::ifstream in(path, std::ios::binary);
   std::string line, header;
   while (std::getline(in, line) && line != "end_header") header += line + "\n";
-  EXPECT_NE(header.find("element vertex " + std::to_string(s.mesh.vertices.size())), std::string::npos);
-  EXPECT_NE(header.find("element face " + std::to_string(s.mesh.triangles.size())), std::string::npos);
+  EXPECT_NE(header.find("element vertex " + std::to_string(s.mesh.vertices.size())),
+            std::string::npos);
+  EXPECT_NE(header.find("element face " + std::to_string(s.mesh.triangles.size())),
+            std::string::npos);
   const auto body = std::filesystem::file_size(path) - static_cast<std::uintmax_t>(in.tellg());
   EXPECT_EQ(body, s.mesh.vertices.size() * 32 + s.mesh.triangles.size() * 13);
   std::filesystem::remove(path);

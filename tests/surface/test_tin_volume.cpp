@@ -1,5 +1,5 @@
 // Verification of the TIN reference volume on analytic surfaces. Reference: the exact integral
-// over the disc (given beside each case). Tolerance: 0.05 % (issue 5), at a grid spacing of
+// over the disc (given beside each case). Tolerance: 0.05 %, at a grid spacing of
 // R / 100, the spacing of a 2 cm grain silo of radius 1 m at spacing_fraction 0.5.
 #include <gtest/gtest.h>
 

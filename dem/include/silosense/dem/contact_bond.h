@@ -29,7 +29,8 @@ struct LinearPfcBond {
     static void check(const Material& m, io::Problems& problems) {
       LinearPfc::Params::check(m, problems);
       const double inf = std::numeric_limits<double>::infinity();
-      check_range(problems, m, "bond_normal_strength", m.bond_normal_strength, 0.0, inf, false, true);
+      check_range(problems, m, "bond_normal_strength", m.bond_normal_strength, 0.0, inf, false,
+                  true);
       check_range(problems, m, "bond_shear_strength", m.bond_shear_strength, 0.0, inf, false, true);
     }
     // The weaker material sets the bond, as the smaller friction sets the slip.
@@ -42,7 +43,9 @@ struct LinearPfcBond {
 
   static bool bonded(const double* history) { return history[3] != 0.0; }
   static void make_bond(double* history) { history[3] = 1.0; }
-  static bool bondable(const Params& p) { return p.normal_strength > 0.0 || p.shear_strength > 0.0; }
+  static bool bondable(const Params& p) {
+    return p.normal_strength > 0.0 || p.shear_strength > 0.0;
+  }
 
   static double stiffness_bound(const Params& p, double radius_eff, double ratio) {
     return LinearPfc::stiffness_bound(p.linear, radius_eff, ratio);

@@ -7,20 +7,20 @@
 namespace silosense::dem {
 
 struct ContactGeometry {
-  Vec3 normal;        // unit, from j (or the wall) towards i
-  double overlap;     // > 0 [m]
-  Vec3 rel_velocity;  // velocity of i's contact point minus j's [m/s]
-  Vec3 rel_angvel;    // omega_i - omega_j [rad/s]
-  double radius_eff;  // R* = Ri Rj / (Ri + Rj); a wall gives Ri
-  double mass_eff;    // m* = mi mj / (mi + mj); a wall gives mi
+  Vec3 normal;                 // unit, from j (or the wall) towards i
+  double overlap;              // > 0 [m]
+  Vec3 rel_velocity;           // velocity of i's contact point minus j's [m/s]
+  Vec3 rel_angvel;             // omega_i - omega_j [rad/s]
+  double radius_eff;           // R* = Ri Rj / (Ri + Rj); a wall gives Ri
+  double mass_eff;             // m* = mi mj / (mi + mj); a wall gives mi
   double rolling_inertia_eff;  // 1 / sum 1/(I + m R^2) (Ai et al. 2011), only for rolling models
-  double dt;          // time step [s]
+  double dt;                   // time step [s]
 };
 
 struct ContactForce {
-  Vec3 force = Vec3::Zero();   // on i at the contact point; j gets -force
-  Vec3 torque = Vec3::Zero();  // pure couple on i (rolling resistance); j gets -torque
-  double normal_force = 0.0;   // scalar normal force, >= 0 unless tension is allowed
+  Vec3 force = Vec3::Zero();      // on i at the contact point; j gets -force
+  Vec3 torque = Vec3::Zero();     // pure couple on i (rolling resistance); j gets -torque
+  double normal_force = 0.0;      // scalar normal force, >= 0 unless tension is allowed
   double normal_stiffness = 0.0;  // current tangent normal stiffness [N/m]
 };
 

@@ -12,9 +12,9 @@
 namespace silosense::dem {
 
 template <class M>
-concept ContactModel = requires(const typename M::Params& p, const ContactGeometry& g,
-                                double* h, const double* ch, const Material& mat,
-                                io::Problems& problems, const ModelOptions& opt) {
+concept ContactModel = requires(const typename M::Params& p, const ContactGeometry& g, double* h,
+                                const double* ch, const Material& mat, io::Problems& problems,
+                                const ModelOptions& opt) {
   { M::kName } -> std::convertible_to<std::string_view>;
   // Number of doubles of history per contact. Every entry must be odd under exchanging i and j
   // (vectors seen from i), because the engine flips it when a rebuild swaps a pair's order.

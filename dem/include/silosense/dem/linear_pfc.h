@@ -38,9 +38,12 @@ struct LinearPfc {
       check_range(problems, m, "damping_shear", m.damping_shear, 0.0, 1.0, false, true);
     }
     static Params combine(const Material& a, const Material& b, const ModelOptions& opt) {
-      Params p{series(a.kn, b.kn),         series(a.ks, b.ks),
-               std::min(a.friction, b.friction), mean(a.damping_normal, b.damping_normal),
-               mean(a.damping_shear, b.damping_shear), opt.normal_tension};
+      Params p{series(a.kn, b.kn),
+               series(a.ks, b.ks),
+               std::min(a.friction, b.friction),
+               mean(a.damping_normal, b.damping_normal),
+               mean(a.damping_shear, b.damping_shear),
+               opt.normal_tension};
       p.dashpot_normal = 2.0 * p.damping_normal * std::sqrt(p.kn);
       p.dashpot_shear = 2.0 * p.damping_shear * std::sqrt(p.ks);
       return p;

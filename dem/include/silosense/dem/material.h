@@ -13,17 +13,17 @@ namespace silosense::dem {
 
 struct Material {
   std::string name;
-  double density = 0.0;         // kg/m^3
-  double kn = 0.0;              // N/m, linear_pfc normal stiffness
-  double ks = 0.0;              // N/m, linear_pfc shear stiffness
-  double friction = 0.0;        // Coulomb coefficient
-  double damping_normal = 0.0;  // linear_pfc viscous damping, fraction of critical
-  double damping_shear = 0.0;   // linear_pfc viscous damping, fraction of critical
-  double young_modulus = 0.0;   // Pa, hertz_mindlin
-  double poisson_ratio = 0.0;   // hertz_mindlin
-  double restitution = 1.0;     // hertz_mindlin, normal coefficient of restitution
-  double rolling_friction = 0.0;  // rolling_epsd coefficient mu_r (dimensionless)
-  double rolling_damping = 0.0;   // rolling_epsd damping, fraction of critical
+  double density = 0.0;               // kg/m^3
+  double kn = 0.0;                    // N/m, linear_pfc normal stiffness
+  double ks = 0.0;                    // N/m, linear_pfc shear stiffness
+  double friction = 0.0;              // Coulomb coefficient
+  double damping_normal = 0.0;        // linear_pfc viscous damping, fraction of critical
+  double damping_shear = 0.0;         // linear_pfc viscous damping, fraction of critical
+  double young_modulus = 0.0;         // Pa, hertz_mindlin
+  double poisson_ratio = 0.0;         // hertz_mindlin
+  double restitution = 1.0;           // hertz_mindlin, normal coefficient of restitution
+  double rolling_friction = 0.0;      // rolling_epsd coefficient mu_r (dimensionless)
+  double rolling_damping = 0.0;       // rolling_epsd damping, fraction of critical
   double bond_normal_strength = 0.0;  // N, linear_pfc+bond tensile strength (0: none)
   double bond_shear_strength = 0.0;   // N, linear_pfc+bond shear strength (0: none)
 

@@ -12,9 +12,9 @@ namespace silosense::dem {
 
 struct ParticleStore {
   std::vector<Vec3> position;
-  std::vector<Vec3> velocity;   // at the full step after step()
+  std::vector<Vec3> velocity;  // at the full step after step()
   std::vector<Vec3> angular_velocity;
-  std::vector<Vec3> force;      // net force of the last step (contacts + gravity, undamped)
+  std::vector<Vec3> force;  // net force of the last step (contacts + gravity, undamped)
   std::vector<Vec3> torque;
   std::vector<double> radius;
   std::vector<double> inv_mass;

@@ -65,9 +65,9 @@ struct WallSpec {
 
 // The nearest point of a wall seen from a particle centre.
 struct WallProximity {
-  bool near = false;  // false: the centre is outside the wall's reach (cylinder height range)
-  double distance = 0.0;          // centre to wall surface [m]; overlap = radius - distance
-  Vec3 normal = Vec3::UnitZ();    // unit, from the wall towards the centre
+  bool near = false;      // false: the centre is outside the wall's reach (cylinder height range)
+  double distance = 0.0;  // centre to wall surface [m]; overlap = radius - distance
+  Vec3 normal = Vec3::UnitZ();  // unit, from the wall towards the centre
 };
 
 // A wall prepared for fast queries (normalised plane normal, polygon edge normals).
@@ -126,7 +126,7 @@ class PreparedWall {
   bool moving_ = false;
   Vec3 velocity_ = Vec3::Zero();
   double radial_velocity_ = 0.0;
-  double travel_ = 0.0;           // surface travel since the lists numbered travel_build_
+  double travel_ = 0.0;  // surface travel since the lists numbered travel_build_
   std::size_t travel_build_ = 0;
 };
 

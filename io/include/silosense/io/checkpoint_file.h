@@ -26,7 +26,9 @@ struct Checkpoint {
   std::string tool_version;  // read: the silosense that wrote it (the writer stores its own)
 
   void put(const std::string& key, std::vector<double> values) { reals[key] = std::move(values); }
-  void put(const std::string& key, std::vector<std::int64_t> values) { ints[key] = std::move(values); }
+  void put(const std::string& key, std::vector<std::int64_t> values) {
+    ints[key] = std::move(values);
+  }
   void put(const std::string& key, std::string text) { texts[key] = std::move(text); }
   void put_real(const std::string& key, double value) { reals[key] = {value}; }
   void put_int(const std::string& key, std::int64_t value) { ints[key] = {value}; }

@@ -17,12 +17,12 @@ namespace silosense::io {
 
 // Where one timestep sits in a dump; found by LammpsDumpReader's first pass over the files.
 struct DumpFrameInfo {
-  std::size_t file_index = 0;    // into LammpsDumpReader::paths()
-  std::size_t line = 0;          // 1-based line of its first ITEM: header line
+  std::size_t file_index = 0;  // into LammpsDumpReader::paths()
+  std::size_t line = 0;        // 1-based line of its first ITEM: header line
   std::int64_t timestep = 0;
   std::optional<double> time_s;  // from "ITEM: TIME" (dump_modify time yes), when present
   std::size_t atom_count = 0;
-  std::array<double, 6> box{};   // xlo xhi ylo yhi zlo zhi (for a triclinic box, its bounds)
+  std::array<double, 6> box{};  // xlo xhi ylo yhi zlo zhi (for a triclinic box, its bounds)
   bool has_box = false;
   bool triclinic = false;
   std::vector<std::string> columns;  // names after "ITEM: ATOMS"

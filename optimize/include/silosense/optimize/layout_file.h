@@ -30,8 +30,8 @@ struct LayoutReport {
 struct LayoutFileHeader {
   std::string tool_version;
   std::string estimator;
-  std::string objective;   // aggregate name
-  std::string scale;       // "current" or "capacity"
+  std::string objective;  // aggregate name
+  std::string scale;      // "current" or "capacity"
   std::size_t train_snapshots = 0;
   std::size_t test_snapshots = 0;
   std::string global_algorithm;
@@ -41,10 +41,11 @@ struct LayoutFileHeader {
 // The whole document, keys in the order docs/optimize.md lists them. Per-snapshot errors are
 // included when `per_snapshot` is set. Numbers are written at full precision; NaN as null.
 nlohmann::ordered_json layouts_json(const LayoutFileHeader& header,
-                                    const std::vector<LayoutReport>& layouts, bool per_snapshot = false);
+                                    const std::vector<LayoutReport>& layouts,
+                                    bool per_snapshot = false);
 // Its text (io::json_text: two-space indent, final newline).
-std::string layouts_to_json(const LayoutFileHeader& header, const std::vector<LayoutReport>& layouts,
-                            bool per_snapshot = false);
+std::string layouts_to_json(const LayoutFileHeader& header,
+                            const std::vector<LayoutReport>& layouts, bool per_snapshot = false);
 // One layout record (an element of "layouts").
 nlohmann::ordered_json layout_report_json(const LayoutReport& report, bool per_snapshot);
 // The statistics block of one evaluation (an element's "train" or "test").

@@ -60,9 +60,9 @@ struct SnapshotError {
 
 struct Evaluation {
   std::vector<SnapshotError> snapshots;
-  ErrorStats current;   // relative to the snapshot's reference volume
-  ErrorStats capacity;  // relative to pi R^2 H
-  double value = 0.0;   // the chosen aggregate at the chosen scale
+  ErrorStats current;        // relative to the snapshot's reference volume
+  ErrorStats capacity;       // relative to pi R^2 H
+  double value = 0.0;        // the chosen aggregate at the chosen scale
   AffineEstimate estimator;  // the weights used (fitted on the training set)
 };
 

@@ -18,13 +18,13 @@ struct RunSettings {
   std::vector<std::string> test_files;   // --test
   std::string estimator = "mean";
   std::string objective = "max";
-  std::string scale = "current";         // "current" or "capacity"
-  double silo_height_m = 0.0;            // capacity height; 0: from the runs' /silo
+  std::string scale = "current";  // "current" or "capacity"
+  double silo_height_m = 0.0;     // capacity height; 0: from the runs' /silo
   // Sensor model (surface/): laser, plumb-bob, radar.
   std::string sensor = "laser";
   double footprint_radius_m = 0.05;
   double beam_half_angle_deg = 5.0;
-  double mount_height_m = 0.0;           // radar mount; 0: the silo height
+  double mount_height_m = 0.0;  // radar mount; 0: the silo height
   double noise_sigma_m = 0.0;
   double noise_bias_m = 0.0;
   std::uint64_t seed = 1;
@@ -36,8 +36,8 @@ struct RunSettings {
   double repose_angle_deg = 25.0;
   double ridge_lambda = 1e-9;
   int pod_modes = 4;
-  std::string tin_wall = "nearest";      // "nearest" or "cone"
-  int threads = 1;                       // reading threads (ObjectiveOptions::threads)
+  std::string tin_wall = "nearest";  // "nearest" or "cone"
+  int threads = 1;                   // reading threads (ObjectiveOptions::threads)
 
   io::Problems check() const;
   ObjectiveOptions objective_options(double capacity_height_m) const;
@@ -45,7 +45,7 @@ struct RunSettings {
 
 struct PreparedRun {
   ScenarioSet train;  // its fields are moved into the objective (objective->training())
-  ScenarioSet test;  // empty when no --test
+  ScenarioSet test;   // empty when no --test
   std::unique_ptr<Objective> objective;
 };
 

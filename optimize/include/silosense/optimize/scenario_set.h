@@ -12,10 +12,10 @@
 namespace silosense::optimize {
 
 struct ScenarioSetOptions {
-  surface::VolumeOptions volume;          // surfaces of snapshot frames
-  std::vector<double> gate_angles_deg;    // each surface also turned by these; empty: as is
-  std::size_t frame_stride = 1;           // every n-th frame of a run
-  bool skip_first_frame = false;          // the settled fill before the gate opens
+  surface::VolumeOptions volume;        // surfaces of snapshot frames
+  std::vector<double> gate_angles_deg;  // each surface also turned by these; empty: as is
+  std::size_t frame_stride = 1;         // every n-th frame of a run
+  bool skip_first_frame = false;        // the settled fill before the gate opens
 };
 
 struct ScenarioSet {
@@ -26,6 +26,7 @@ struct ScenarioSet {
 
 // Throws io::InputError naming the file for unreadable input, runs without silo geometry and
 // runs of a different silo radius than the first.
-ScenarioSet load_scenario_set(const std::vector<std::string>& paths, const ScenarioSetOptions& options);
+ScenarioSet load_scenario_set(const std::vector<std::string>& paths,
+                              const ScenarioSetOptions& options);
 
 }  // namespace silosense::optimize

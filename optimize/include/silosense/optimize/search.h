@@ -15,8 +15,9 @@ enum class GlobalAlgorithm { kNone, kDirectL, kCrs2, kIsres, kMlsl };
 enum class LocalAlgorithm { kNone, kBobyqa, kCobyla };
 std::string algorithm_name(GlobalAlgorithm a);
 std::string algorithm_name(LocalAlgorithm a);
-GlobalAlgorithm parse_global_algorithm(const std::string& name);  // direct-l, crs2, isres, mlsl, none
-LocalAlgorithm parse_local_algorithm(const std::string& name);    // bobyqa, cobyla, none
+GlobalAlgorithm parse_global_algorithm(
+    const std::string& name);                                   // direct-l, crs2, isres, mlsl, none
+LocalAlgorithm parse_local_algorithm(const std::string& name);  // bobyqa, cobyla, none
 
 struct SearchProgress {
   int sensors = 0;          // k being searched
@@ -38,9 +39,9 @@ struct SearchOptions {
   int global_evaluations_per_dim = 1000;  // budget of one global run = this x dimensions
   int local_evaluations = 400;            // per local start
   int random_starts = 8;                  // local polishes from random feasible layouts
-  bool start_from_heuristics = true;     // also polish the k-sensor heuristics (1/6 D, ring)
+  bool start_from_heuristics = true;      // also polish the k-sensor heuristics (1/6 D, ring)
   std::uint64_t seed = 1;
-  double tolerance = 1e-7;               // relative tolerance on the parameters, local phase
+  double tolerance = 1e-7;  // relative tolerance on the parameters, local phase
   MountConstraints constraints;
   // Rotational symmetry of the scenario set about the axis. 1: none. n >= 2: the set is
   // invariant under turns of 2 pi / n (one run presented at n evenly spaced gate angles), so
@@ -64,8 +65,8 @@ struct SearchSummary {
   Layout best;
   bool feasible = false;
   double violation_m = 0.0;
-  double value = 0.0;     // objective of the best layout, without penalty
-  Evaluation training;    // full evaluation of the best layout on the training set
+  double value = 0.0;   // objective of the best layout, without penalty
+  Evaluation training;  // full evaluation of the best layout on the training set
   int evaluations = 0;
   double wall_time_s = 0.0;
   std::string termination;  // NLopt's reason for the phase that produced the best, or "callback"

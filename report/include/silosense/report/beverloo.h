@@ -39,7 +39,8 @@ struct BeverlooEstimate {
 
 // W summed over every gate. Throws nothing; non-positive inputs give a zero rate.
 BeverlooEstimate beverloo_estimate(const std::vector<io::Gate>& gates, double bulk_density_kg_m3,
-                                   double grain_diameter_m, const BeverlooConstants& constants = {});
+                                   double grain_diameter_m,
+                                   const BeverlooConstants& constants = {});
 
 // Mass inside predicted by the estimate: m0 until the gate opens, then falling at W, never below 0.
 double beverloo_mass_kg(const BeverlooEstimate& est, double mass_at_open_kg, double time_s);
@@ -53,7 +54,8 @@ struct MeasuredRate {
   double to_s = 0.0;
   std::size_t samples = 0;
 };
-std::optional<MeasuredRate> measured_rate(std::span<const io::HistorySample> history, double open_time_s);
+std::optional<MeasuredRate> measured_rate(std::span<const io::HistorySample> history,
+                                          double open_time_s);
 
 // Mass inside at `time_s`, linearly interpolated in the history (clamped at its ends).
 double mass_at(std::span<const io::HistorySample> history, double time_s);

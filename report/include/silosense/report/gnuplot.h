@@ -26,7 +26,8 @@ std::string find_gnuplot();
 // Writes the data and script into `plots_dir`, runs gnuplot on it and checks that it exited 0 and
 // wrote a non-empty PNG. Returns the PNG's path. Throws io::RuntimeFailure with gnuplot's
 // messages otherwise.
-std::string render_figure(const std::string& gnuplot, const std::string& plots_dir, const Figure& figure);
+std::string render_figure(const std::string& gnuplot, const std::string& plots_dir,
+                          const Figure& figure);
 
 // A gnuplot single-quoted string literal ('' stands for a quote inside).
 std::string gp_quote(const std::string& s);

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "silosense/report/beverloo.h"
 #include "silosense/io/errors.h"
 #include "silosense/optimize/run_settings.h"
+#include "silosense/report/beverloo.h"
 
 namespace silosense::report {
 

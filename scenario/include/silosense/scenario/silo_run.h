@@ -7,22 +7,22 @@
 #include <map>
 #include <string>
 
-#include "silosense/scenario/silo_spec.h"
 #include "silosense/dem/system_spec.h"
 #include "silosense/io/snapshot.h"
+#include "silosense/scenario/silo_spec.h"
 
 namespace silosense::io {
 class SnapshotWriter;
 struct Checkpoint;
-}
+}  // namespace silosense::io
 
 namespace silosense::scenario {
 
 // A silo scenario file: the engine's settings and materials plus the silo part.
 struct SiloScenario {
   std::string name;
-  std::string text;    // the scenario file as written, stored in the run file
-  dem::SystemSpec system;   // materials and run settings; particles and walls come from the silo
+  std::string text;        // the scenario file as written, stored in the run file
+  dem::SystemSpec system;  // materials and run settings; particles and walls come from the silo
   SiloSpec silo;
 };
 
@@ -30,8 +30,8 @@ enum class SiloPhase { kFill, kSettle, kDischarge, kDone };
 
 struct SiloProgress {
   SiloPhase phase = SiloPhase::kFill;
-  double phase_time_s = 0.0;      // simulated time in this phase
-  double phase_limit_s = 0.0;     // the phase's maximum simulated time
+  double phase_time_s = 0.0;   // simulated time in this phase
+  double phase_limit_s = 0.0;  // the phase's maximum simulated time
   std::size_t particles = 0;
   double discharged_fraction = 0.0;
   double mechanical_ratio = 0.0;
@@ -66,14 +66,14 @@ const char* to_string(DischargeEnd end);
 
 struct SiloRunSummary {
   std::size_t particles_generated = 0;
-  double radius_scale = 1.0;        // final radii / the scenario's radii (radius expansion)
-  double fill_time_s = 0.0;         // simulated
-  double settle_time_s = 0.0;       // simulated, to the settling criterion
+  double radius_scale = 1.0;   // final radii / the scenario's radii (radius expansion)
+  double fill_time_s = 0.0;    // simulated
+  double settle_time_s = 0.0;  // simulated, to the settling criterion
   std::int64_t settle_steps = 0;
-  bool settled = false;             // the criterion was met within settle.max_time_s
+  bool settled = false;  // the criterion was met within settle.max_time_s
   double settled_mechanical_ratio = 0.0;
-  double bed_height_m = 0.0;        // top of the settled bed (highest grain top)
-  double bed_porosity = 0.0;        // bulk porosity under the settled bed's mean height
+  double bed_height_m = 0.0;  // top of the settled bed (highest grain top)
+  double bed_porosity = 0.0;  // bulk porosity under the settled bed's mean height
   double initial_mass_kg = 0.0;
   double discharged_mass_kg = 0.0;
   double discharge_time_s = 0.0;

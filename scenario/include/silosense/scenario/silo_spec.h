@@ -15,10 +15,10 @@ struct FillSpec {
   enum class Method { kRadiusExpansion, kPluviation };
   Method method = Method::kRadiusExpansion;
   std::string material;
-  std::int64_t particles = 0;   // radius expansion: count to generate (0: derive from height)
-  double height_m = 0.0;        // target fill height of the settled bed
-  double porosity = 0.5;        // radius expansion target, in (0.26, 0.95)
-  double radius_min_m = 0.0;    // final radii, uniform in [radius_min_m, radius_max_m]
+  std::int64_t particles = 0;  // radius expansion: count to generate (0: derive from height)
+  double height_m = 0.0;       // target fill height of the settled bed
+  double porosity = 0.5;       // radius expansion target, in (0.26, 0.95)
+  double radius_min_m = 0.0;   // final radii, uniform in [radius_min_m, radius_max_m]
   double radius_max_m = 0.0;
   double initial_multiplier = 1.6;  // radii start at final / multiplier (thesis: 1.6)
   double rain_rate_kg_s = 0.0;      // pluviation: mass flow from the spout (0: automatic)
@@ -35,8 +35,8 @@ struct SettleSpec {
 
 struct DischargeSpec {
   double max_time_s = 30.0;
-  double snapshot_every_s = 0.0;             // 0: none by interval
-  std::vector<double> snapshot_times_s;      // absolute times after the gate opens
+  double snapshot_every_s = 0.0;                // 0: none by interval
+  std::vector<double> snapshot_times_s;         // absolute times after the gate opens
   std::vector<double> snapshot_mass_fractions;  // discharged fraction of the initial mass
   double jam_time_s = 1.0;  // no particle leaves for this long with material above the gate
   double stop_mass_fraction = 0.99;  // stop once this fraction has left

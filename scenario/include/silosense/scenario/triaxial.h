@@ -72,9 +72,9 @@ struct TriaxialSample {
 
 struct TriaxialResult {
   std::size_t particles = 0;
-  double radius_scale = 1.0;        // radius expansion: final radii / the drawn range
-  double sample_porosity = 0.0;     // after consolidation, inside the walls
-  bool consolidated = false;        // stresses within tolerance before the time limit
+  double radius_scale = 1.0;     // radius expansion: final radii / the drawn range
+  double sample_porosity = 0.0;  // after consolidation, inside the walls
+  bool consolidated = false;     // stresses within tolerance before the time limit
   double consolidation_time_s = 0.0;
   double axial_stress_consolidated_pa = 0.0;
   double radial_stress_consolidated_pa = 0.0;
@@ -119,8 +119,9 @@ TriaxialResult run_triaxial(const TriaxialScenario& scenario, const TriaxialOpti
 
 // The fill alone: the cell (walls bottom, top, lateral) holding the expanded sample, ready for
 // run_triaxial_cell. `radius_scale` receives final radii / the drawn range.
-dem::SystemSpec make_triaxial_sample(const TriaxialScenario& scenario, const TriaxialOptions& options,
-                                double* radius_scale = nullptr);
+dem::SystemSpec make_triaxial_sample(const TriaxialScenario& scenario,
+                                     const TriaxialOptions& options,
+                                     double* radius_scale = nullptr);
 
 // Consolidates and loads a prepared cell. `spec.walls` must be the walls named "bottom" (a plane,
 // normal +z), "top" (a plane, normal -z) and "lateral" (a cylinder); the particles all of one

@@ -66,11 +66,11 @@ struct FrameVolume {
   double solid_volume_m3 = 0.0;
   double porosity = 0.0;
   std::size_t measurement_spheres = 0;
-  double fill_fraction = 0.0;       // tin_volume_m3 / (pi R^2 silo height); NaN without height
+  double fill_fraction = 0.0;  // tin_volume_m3 / (pi R^2 silo height); NaN without height
   HeightStats heights;
   BedStats bed;
-  double height_field_s = 0.0;      // wall time of the height field
-  double tin_s = 0.0;               // wall time of triangulation and integration
+  double height_field_s = 0.0;  // wall time of the height field
+  double tin_s = 0.0;           // wall time of triangulation and integration
 };
 
 struct FrameSurface {

@@ -14,7 +14,7 @@ class ParticleBed;
 using HeightFunction = std::function<double(double x_m, double y_m)>;
 
 struct GridOptions {
-  double spacing_m = 0.0;          // > 0: used as is
+  double spacing_m = 0.0;  // > 0: used as is
   // else: this fraction of the smallest particle radius. At 1/4 the TIN is within 0.15 % of the
   // envelope integral on a disordered bed (0.3 % at 1/2: linear facets cut the grain caps).
   double spacing_fraction = 0.25;

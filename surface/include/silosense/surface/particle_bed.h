@@ -22,9 +22,9 @@ namespace silosense::surface {
 struct BedOptions {
   bool exclude_in_flight = true;
   double in_flight_speed_m_s = 0.5;
-  double contact_tolerance = 0.05;      // fraction of the smaller radius
+  double contact_tolerance = 0.05;  // fraction of the smaller radius
   bool reject_outside = true;
-  double wall_tolerance = 0.05;         // fraction of the particle radius beyond the wall
+  double wall_tolerance = 0.05;  // fraction of the particle radius beyond the wall
 };
 
 struct BedStats {

@@ -5,7 +5,6 @@
 // two neighbouring wall points (outside the TIN's hull) contributes the exact integral of the
 // adjacent triangle's plane over the segment (area and centroid of a circular segment).
 #include <Eigen/Core>
-
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -17,7 +16,7 @@
 namespace silosense::surface {
 
 struct TinMesh {
-  std::vector<Eigen::Vector3d> vertices;  // x, y, height above the floor
+  std::vector<Eigen::Vector3d> vertices;                // x, y, height above the floor
   std::vector<std::array<std::uint32_t, 3>> triangles;  // counter-clockwise seen from above
 };
 
