@@ -3,4 +3,4 @@ silosense_module(calibrate
   SOURCES src/calibration_spec.cpp src/calibrator.cpp src/silo_evaluator.cpp
           src/surface_measure.cpp
   DEPS silosense::io silosense::scenario silosense::surface
-  PRIVATE_DEPS NLopt::nlopt fmt::fmt)
+  PRIVATE_DEPS silosense::optimize NLopt::nlopt fmt::fmt)

@@ -8,6 +8,7 @@ silosense_module(optimize
     src/json_value.cpp
     src/layout.cpp
     src/layout_file.cpp
+    src/nlopt_names.cpp
     src/objective.cpp
     src/pod_basis.cpp
     src/random_study.cpp

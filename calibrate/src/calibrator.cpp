@@ -12,27 +12,10 @@
 #include <sstream>
 
 #include "silosense/io/errors.h"
+#include "silosense/optimize/nlopt_names.h"
 
 namespace silosense::calibrate {
 namespace {
-
-nlopt::algorithm algorithm_of(const std::string& name) {
-  if (name == "cobyla") return nlopt::LN_COBYLA;
-  if (name == "neldermead") return nlopt::LN_NELDERMEAD;
-  return nlopt::LN_BOBYQA;
-}
-
-std::string result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "max_evaluations reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime reached";
-    default: return fmt::format("nlopt code {}", static_cast<int>(r));
-  }
-}
 
 struct Search {
   const CalibrationSpec& spec;
@@ -101,7 +84,7 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const std::vector
     const auto& q = spec.parameters[k];
     u[k] = (q.start - q.min) / (q.max - q.min);
   }
-  nlopt::opt opt(algorithm_of(spec.algorithm), n);
+  nlopt::opt opt(static_cast<nlopt::algorithm>(optimize::nlopt_algorithm_code(spec.algorithm)), n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
   // BOBYQA moves a start that lies closer than its initial step to a bound; a smaller step keeps
@@ -115,11 +98,11 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const std::vector
   opt.set_min_objective(&Search::thunk, &search);
   double f = 0.0;
   try {
-    search.result.termination = result_name(opt.optimize(u, f));
+    search.result.termination = optimize::nlopt_result_name(opt.optimize(u, f));
   } catch (const nlopt::roundoff_limited&) {
-    search.result.termination = "roundoff limited";
-  } catch (const nlopt::forced_stop&) {
-    search.result.termination = "stopped";
+    search.result.termination = optimize::nlopt_result_name(nlopt::ROUNDOFF_LIMITED);
+  } catch (const nlopt::forced_stop&) {  // the objective threw: rethrown below
+    search.result.termination = optimize::nlopt_result_name(nlopt::FORCED_STOP);
   } catch (const std::invalid_argument& e) {
     throw io::InputError(fmt::format("NLopt rejected the settings ({}): check algorithm, bounds "
                                      "and initial_step",

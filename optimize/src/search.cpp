@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "silosense/optimize/heuristics.h"
+#include "silosense/optimize/nlopt_names.h"
 
 namespace silosense::optimize {
 namespace {
@@ -33,22 +34,10 @@ constexpr NamedLocal kLocals[] = {{"bobyqa", LocalAlgorithm::kBobyqa},
                                   {"cobyla", LocalAlgorithm::kCobyla},
                                   {"none", LocalAlgorithm::kNone}};
 
-std::string result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime reached";
-    case nlopt::ROUNDOFF_LIMITED: return "roundoff limited";
-    case nlopt::FORCED_STOP: return "stopped by callback";
-    default: return fmt::format("nlopt code {}", static_cast<int>(r));
-  }
-}
-
+// The local algorithm as NLopt's; MLSL needs one even when the local phase is "none".
 nlopt::algorithm local_nlopt(LocalAlgorithm a) {
-  return a == LocalAlgorithm::kCobyla ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA;
+  const std::string name = a == LocalAlgorithm::kNone ? "bobyqa" : algorithm_name(a);
+  return static_cast<nlopt::algorithm>(nlopt_algorithm_code(name));
 }
 
 // Maps the search vector to a layout: per sensor u = r / r_max in [0, 1] and theta; sensor 0's
@@ -128,11 +117,11 @@ class Problem {
     run_best_x_.clear();
     double f = 0.0;
     try {
-      return result_name(opt.optimize(x, f));
+      return nlopt_result_name(opt.optimize(x, f));
     } catch (const nlopt::forced_stop&) {
-      return "stopped by callback";
+      return nlopt_result_name(nlopt::FORCED_STOP);
     } catch (const nlopt::roundoff_limited&) {
-      return "roundoff limited";
+      return nlopt_result_name(nlopt::ROUNDOFF_LIMITED);
     }
   }
 
@@ -291,10 +280,8 @@ SearchSummary search_layout(const Objective& objective, int sensors, const Searc
   summary.local_algorithm = algorithm_name(options.local);
   std::vector<std::vector<double>> starts;
   if (options.global != GlobalAlgorithm::kNone) {
-    const nlopt::algorithm algo = options.global == GlobalAlgorithm::kDirectL ? nlopt::GN_DIRECT_L
-                                  : options.global == GlobalAlgorithm::kCrs2  ? nlopt::GN_CRS2_LM
-                                  : options.global == GlobalAlgorithm::kIsres ? nlopt::GN_ISRES
-                                                                              : nlopt::G_MLSL_LDS;
+    const auto algo =
+        static_cast<nlopt::algorithm>(nlopt_algorithm_code(algorithm_name(options.global)));
     // DIRECT-L and MLSL on a low-discrepancy sequence are deterministic: one run is enough.
     const bool stochastic = algo == nlopt::GN_CRS2_LM || algo == nlopt::GN_ISRES;
     const int runs = stochastic ? options.global_restarts : 1;

@@ -2,8 +2,9 @@ if(NOT TARGET silosense_optimize)
   return()
 endif()
 silosense_test(optimize_unit_tests
-  SOURCES test_geometry.cpp test_layout.cpp test_layout_file.cpp test_objective.cpp
-  LIBS silosense::optimize fmt::fmt
+  SOURCES test_geometry.cpp test_layout.cpp test_layout_file.cpp test_nlopt_names.cpp
+          test_objective.cpp
+  LIBS silosense::optimize NLopt::nlopt fmt::fmt
   LABEL unit)
 # White-box: the geometry helpers are private to the module.
 if(TARGET optimize_unit_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
