@@ -1,4 +1,5 @@
-// Angle of repose of a free heap (surface/heap_angle.h) on synthetic heaps made in code.
+// Angle of repose of a free heap and of a bed inside the wall (surface/heap_angle.h) on synthetic
+// beds made in code.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,4 +76,60 @@ TEST(HeapAngle, FlatBedOrEmptyFrameIsAnInputError) {
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no grain above the floor"), std::string::npos) << e.what();
   }
+}
+
+// A bed filling a silo of radius R = 0.5 m, its top on a cone of slope tan(theta) through 0.4 m
+// at r = 0.25 m: cone-up (a pluviated fill) and the crater of a centre discharge. Columns of
+// grains stacked straight up leave gaps to the floor between them, which the in-silo fit leaves
+// out. Reference: theta; tolerance 1 degree (the column tops step by up to a diameter).
+TEST(HeapAngle, InSiloConeOrCraterOfGrainsGivesItsAngle) {
+  for (double theta_deg : {20.0, 30.0, 38.0}) {
+    for (double sign : {-1.0, 1.0}) {
+      io::Frame f;
+      const double R = 0.5, r = 0.01, s = std::tan(theta_deg * std::numbers::pi / 180.0);
+      for (double x = -R; x <= R; x += 2 * r)
+        for (double y = -R; y <= R; y += 2 * r) {
+          const double rho = std::hypot(x, y);
+          if (rho > R - r) continue;
+          const double top = 0.4 + sign * s * (rho - 0.25);
+          for (double z = r; z <= top - r; z += 2 * r) add_particle(f, x, y, z, r);
+        }
+      surface::HeapAngleOptions options;
+      options.in_silo = true;
+      const auto a = surface::measure_heap_angle(f, surface::test::silo(R), options);
+      EXPECT_NEAR(a.angle_deg, theta_deg, 1.0) << "slope sign " << sign;
+      EXPECT_DOUBLE_EQ(a.flank_in_m, 0.05);
+      EXPECT_DOUBLE_EQ(a.flank_out_m, 0.45);
+      EXPECT_EQ(a.axis[0], 0.0);
+      EXPECT_EQ(a.axis[1], 0.0);
+    }
+  }
+}
+
+TEST(HeapAngle, InSiloNeedsGrainsAcrossTheBand) {
+  surface::HeapAngleOptions options;
+  options.in_silo = true;
+  io::Frame centre;  // a few grains at the axis, none between 0.1 R and 0.9 R
+  add_particle(centre, 0.0, 0.0, 0.02, 0.02);
+  add_particle(centre, 0.04, 0.0, 0.02, 0.02);
+  try {
+    surface::measure_heap_angle(centre, surface::test::silo(0.5), options);
+    FAIL() << "no bed in the band";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no bed surface to fit"), std::string::npos) << e.what();
+  }
+  options.radius_low = 0.9;
+  options.radius_high = 0.1;
+  const auto flat = surface::test::fcc_bed(0.5, 0.02, 0.2);
+  try {
+    surface::measure_heap_angle(flat, surface::test::silo(0.5), options);
+    FAIL() << "inverted band";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("radius_low = 0.9"), std::string::npos) << e.what();
+  }
+  // A level bed in the silo measures 0 degrees.
+  options.radius_low = 0.1;
+  options.radius_high = 0.9;
+  EXPECT_NEAR(surface::measure_heap_angle(flat, surface::test::silo(0.5), options).angle_deg, 0.0,
+              0.5);
 }
