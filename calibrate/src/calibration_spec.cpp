@@ -250,6 +250,15 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   problems.throw_if_any();
   // A bad scenario is reported now, before any evaluation.
   const auto silo = scenario::parse_silo_scenario(spec.scenario_text, spec.scenario_path);
+  // A lid sensor outside the wall reads no bed.
+  const double radius = silo.silo.geometry.radius_m;
+  for (const auto& p : spec.target.points)
+    if (std::hypot(p.x_m, p.y_m) > radius)
+      problems.add(fmt::format("{}: point \"{}\" at ({:g}, {:g}) m lies outside the silo wall "
+                               "(radius {:g} m in {}); give points_csv in the silo frame, axis at "
+                               "x = y = 0",
+                               path, p.name, p.x_m, p.y_m, radius, spec.scenario_path));
+  problems.throw_if_any();
   for (const auto& p : spec.parameters)
     if (p.name == "rolling_resistance" &&
         silo.system.run.contact_model.find("rolling") == std::string::npos)

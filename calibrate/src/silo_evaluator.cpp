@@ -6,12 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
-#include "surface_measure.h"
-#include "silosense/scenario/triaxial.h"
-#include "silosense/surface/heap_angle.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/snapshot_file.h"
+#include "silosense/scenario/triaxial.h"
+#include "silosense/surface/heap_angle.h"
+#include "silosense/surface/particle_bed.h"
 
 namespace silosense::calibrate {
 
@@ -39,6 +40,15 @@ scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec, const s
     s.silo.discharge.max_time_s = std::max(s.silo.discharge.max_time_s,
                                            *std::max_element(times.begin(), times.end()) + 0.1);
   }
+  return s;
+}
+
+surface::SensorSpec level_sensor(const LevelPoint& point, double footprint_m) {
+  surface::SensorSpec s;
+  s.type = footprint_m > 0.0 ? surface::SensorType::kPlumbBob : surface::SensorType::kLaser;
+  s.x_m = point.x_m;
+  s.y_m = point.y_m;
+  s.footprint_radius_m = footprint_m;
   return s;
 }
 
@@ -91,7 +101,7 @@ Measurement measure_run(const CalibrationSpec& spec, const scenario::SiloScenari
     options.threads = threads;
     summary = scenario::run_silo(scenario, writer, options);
   }
-  const double floor_z = scenario.silo.geometry.floor_z_m;
+  const io::SiloGeometry& silo = scenario.silo.geometry;
   io::SnapshotReader reader(run);
   if (t.kind == Target::Kind::kDischargeRate) {
     m.values = {fitted_flow_rate(reader.history(), summary.initial_mass_kg,
@@ -99,31 +109,43 @@ Measurement measure_run(const CalibrationSpec& spec, const scenario::SiloScenari
     if (summary.end == scenario::DischargeEnd::kJammed) m.status = "jammed";
   } else if (t.kind == Target::Kind::kAngleOfRepose) {
     const auto frame = reader.frame(t.surface == "settled" ? 0 : reader.frame_count() - 1);
+    // "rings": a bed that fills the silo (a cone-up fill, the crater of a centre discharge),
+    // fitted between 0.1 R and 0.9 R about the silo's axis; "heap": a free heap's flank. Both fit
+    // the bed's height field, the surface a measured angle of repose is read from, rather than
+    // the highest grain top of each polar bin: with a few grains per bin those maxima ride on
+    // single grains, and atan(|slope|) of their scatter read a level settled bed as a slope.
+    surface::HeapAngleOptions options;
+    options.in_silo = t.fit == "rings";
     double angle = 0.0;
-    if (t.fit == "heap") {
-      try {
-        angle = surface::measure_heap_angle(frame, *reader.info().silo).angle_deg;
-      } catch (const io::InputError& err) {
-        m.status = err.what();
-      }
-    } else {
-      angle = repose_angle_deg(frame, scenario.silo.geometry.radius_m, floor_z);
-      if (angle == 0.0)
-        m.status = fmt::format("fewer than 3 rings of grains between 0.1 R and 0.9 R in the {} "
-                               "frame ({} grains): no surface line to fit",
-                               t.surface, frame.size());
+    try {
+      angle = surface::measure_heap_angle(frame, silo, options).angle_deg;
+    } catch (const io::InputError& err) {
+      m.status = fmt::format("{} frame: {}", t.surface, err.what());
     }
     m.values = {angle};
   } else {
-    for (std::size_t p = 0; p < t.points.size(); ++p)
-      for (std::size_t j = 0; j < t.times_s.size(); ++j) {
-        const std::size_t k = nearest_frame(reader, t.times_s[j]);
-        if (std::abs(reader.frames()[k].time_s - t.times_s[j]) > 0.05)
-          m.status = fmt::format("no frame near t = {:g} s (the discharge ended at {:.3g} s)",
-                                 t.times_s[j], summary.discharge_time_s);
-        const auto frame = reader.frame(k);
-        m.values.push_back(surface_level(frame, t.points[p].x_m, t.points[p].y_m, t.footprint_m, floor_z));
+    // The lid sensors read the bed of the surface module, as a measured level does: grains below
+    // the floor (leaving through a gate) and in flight are not bed, and a plumb-bob's footprint
+    // straddling the wall is clipped to it, since a disc cannot rest beyond the wall.
+    const std::size_t times = t.times_s.size();
+    m.values.assign(t.points.size() * times, 0.0);
+    for (std::size_t j = 0; j < times; ++j) {
+      const std::size_t k = nearest_frame(reader, t.times_s[j]);
+      if (std::abs(reader.frames()[k].time_s - t.times_s[j]) > 0.05)
+        m.status = fmt::format("no frame near t = {:g} s (the discharge ended at {:.3g} s)",
+                               t.times_s[j], summary.discharge_time_s);
+      const auto frame = reader.frame(k);
+      if (frame.size() == 0) continue;  // every grain has left: the sensors read the floor, 0
+      std::optional<surface::ParticleBed> bed;
+      try {
+        bed.emplace(frame, silo);
+      } catch (const io::InputError& err) {  // the run let grains through the wall
+        throw io::RuntimeFailure(err.what());
       }
+      for (std::size_t p = 0; p < t.points.size(); ++p)
+        m.values[p * times + j] =
+            surface::read_sensor(level_sensor(t.points[p], t.footprint_m), *bed).true_level_m;
+    }
   }
   return m;
 }

@@ -1,13 +1,15 @@
 // Calibration parts against analytic references: the NLopt search finds the minimum of a known
-// function, a resumed search replays its log exactly, and the surface measures read known beds.
+// function, a resumed search replays its log exactly, and the lid sensors read known beds. The
+// angle of a bed inside the wall is surface::measure_heap_angle's (tests/surface).
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "silosense/calibrate/calibrator.h"
-#include "surface_measure.h"
+#include "silosense/calibrate/silo_evaluator.h"
 #include "silosense/io/errors.h"
+#include "silosense/surface/particle_bed.h"
+#include "silosense/surface/sensors.h"
 
 namespace silosense::calibrate {
 namespace {
@@ -103,6 +105,17 @@ TEST(Calibrate, ResumeReplaysTheLogWithoutRerunning) {
   EXPECT_THROW(run_calibration(other, previous, bowl), io::InputError);
 }
 
+// The level a surface-level target reads at (x, y): its lid sensor (a plumb-bob of the footprint
+// radius, a laser at 0) on the bed of the frame, in a silo of radius 0.5 m, floor at floor_z.
+double lid_level(const io::Frame& f, double x, double y, double footprint, double floor_z) {
+  io::SiloGeometry silo;
+  silo.radius_m = 0.5;
+  silo.height_m = 1.0;
+  silo.floor_z_m = floor_z;
+  const surface::ParticleBed bed(f, silo);
+  return surface::read_sensor(level_sensor({"p", x, y}, footprint), bed).true_level_m;
+}
+
 // A disc of radius a over one sphere (centre height zc, radius r) at horizontal distance d
 // rests at zc + sqrt(r^2 - (d - a)^2) when d > a, on the top zc + r when d <= a.
 TEST(SurfaceMeasure, DiscRestingOnASphere) {
@@ -111,37 +124,11 @@ TEST(SurfaceMeasure, DiscRestingOnASphere) {
   f.position = {{0.0, 0.0, 0.30}};
   f.radius = {0.02};
   f.velocity = {{0, 0, 0}};
-  EXPECT_NEAR(surface_level(f, 0.0, 0.0, 0.0, 0.0), 0.32, 1e-12);
-  EXPECT_NEAR(surface_level(f, 0.012, 0.0, 0.0, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.012 * 0.012), 1e-12);
-  EXPECT_NEAR(surface_level(f, 0.03, 0.0, 0.015, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.015 * 0.015), 1e-12);
-  EXPECT_NEAR(surface_level(f, 0.01, 0.0, 0.015, 0.0), 0.32, 1e-12);
-  EXPECT_NEAR(surface_level(f, 0.05, 0.0, 0.0, 0.1), 0.0, 1e-12);  // empty column: the floor
-}
-
-// Grains on a cone of slope tan(theta) (cone-up, and the crater of a centre discharge): the
-// fitted angle equals theta. Reference: theta; tolerance 1 degree (grain-top binning).
-TEST(SurfaceMeasure, ReposeAngleOfAConeOfGrains) {
-  for (double theta_deg : {20.0, 30.0, 38.0}) {
-    for (double sign : {-1.0, 1.0}) {
-      io::Frame f;
-      const double R = 0.5, r = 0.01, s = std::tan(theta_deg * std::numbers::pi / 180.0);
-      std::int64_t id = 0;
-      for (double x = -R; x <= R; x += 2 * r)
-        for (double y = -R; y <= R; y += 2 * r) {
-          const double rho = std::hypot(x, y);
-          if (rho > R - r) continue;
-          const double top = 0.4 + sign * s * (rho - 0.25);
-          for (double z = r; z <= top - r; z += 2 * r) {
-            f.id.push_back(id++);
-            f.position.push_back({x, y, z});
-            f.radius.push_back(r);
-            f.velocity.push_back({0, 0, 0});
-          }
-        }
-      const double angle = repose_angle_deg(f, R, 0.0);
-      EXPECT_NEAR(angle, theta_deg, 1.0) << "slope sign " << sign;
-    }
-  }
+  EXPECT_NEAR(lid_level(f, 0.0, 0.0, 0.0, 0.0), 0.32, 1e-12);
+  EXPECT_NEAR(lid_level(f, 0.012, 0.0, 0.0, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.012 * 0.012), 1e-12);
+  EXPECT_NEAR(lid_level(f, 0.03, 0.0, 0.015, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.015 * 0.015), 1e-12);
+  EXPECT_NEAR(lid_level(f, 0.01, 0.0, 0.015, 0.0), 0.32, 1e-12);
+  EXPECT_NEAR(lid_level(f, 0.05, 0.0, 0.0, 0.1), 0.0, 1e-12);  // empty column: the floor
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -217,6 +204,16 @@ TEST(CalibrationSpec, ReadsLevelsInTheThesisTableForm) {
     const std::string all = e.what();
     EXPECT_NE(all.find("point \"p02\""), std::string::npos) << all;
     EXPECT_NE(all.find("p02,x_m,y_m"), std::string::npos) << all;
+  }
+  // A lid point beyond the wall (radius 0.8 m) would read no bed.
+  write_file(dir + "points.csv", "point,x_m,y_m\np01,0.5,0.0\np02,0.0,-0.9\n");
+  try {
+    read_calibration_spec(dir + "cal.toml");
+    FAIL() << "expected io::InputError";
+  } catch (const io::InputError& e) {
+    const std::string all = e.what();
+    EXPECT_NE(all.find("point \"p02\" at (0, -0.9) m lies outside the silo wall"), std::string::npos)
+        << all;
   }
 }
 

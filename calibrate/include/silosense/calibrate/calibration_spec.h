@@ -43,8 +43,8 @@ struct Target {
   // Angle of repose [deg] of the settled bed ("settled") or of the heap left at the end ("final").
   double angle_deg = 0.0;
   std::string surface = "settled";
-  // "rings": a bed spanning the silo (grain tops in rings of 0.1-0.9 R); "heap": a free heap on
-  // the floor (height-field flank fit, surface::measure_heap_angle).
+  // How surface::measure_heap_angle fits it: "rings", a bed filling the silo (the height field
+  // between 0.1 R and 0.9 R about the axis, in_silo); "heap", a free heap's flank on the floor.
   std::string fit = "rings";
 };
 

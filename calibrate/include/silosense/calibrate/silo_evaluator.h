@@ -6,12 +6,17 @@
 
 #include "silosense/calibrate/calibrator.h"
 #include "silosense/scenario/silo_run.h"
+#include "silosense/surface/sensors.h"
 
 namespace silosense::calibrate {
 
 // The scenario with `values` (in the order of spec.parameters) written into its materials, and
 // snapshot times added for a surface-level target.
 scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec, const std::vector<double>& values);
+
+// The lid sensor that reads a surface-level target at `point`: a plumb-bob disc of radius
+// footprint_m resting on the bed, or a laser ray when footprint_m is 0.
+surface::SensorSpec level_sensor(const LevelPoint& point, double footprint_m);
 
 class SiloEvaluator {
  public:
