@@ -7,6 +7,7 @@ silosense_module(optimize
     src/heuristics.cpp
     src/layout.cpp
     src/layout_file.cpp
+    src/nlopt_names.cpp
     src/objective.cpp
     src/pod_basis.cpp
     src/random_study.cpp
