@@ -10,9 +10,9 @@
 #include <regex>
 #include <sstream>
 
-#include "silosense/scenario/silo_run.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/toml_reader.h"
+#include "silosense/scenario/silo_run.h"
 
 namespace silosense::calibrate {
 
@@ -27,9 +27,12 @@ const std::vector<std::string>& parameter_names() {
 
 const char* to_string(Target::Kind kind) {
   switch (kind) {
-    case Target::Kind::kDischargeRate: return "discharge_rate";
-    case Target::Kind::kSurfaceLevels: return "surface_levels";
-    case Target::Kind::kAngleOfRepose: return "angle_of_repose";
+    case Target::Kind::kDischargeRate:
+      return "discharge_rate";
+    case Target::Kind::kSurfaceLevels:
+      return "surface_levels";
+    case Target::Kind::kAngleOfRepose:
+      return "angle_of_repose";
   }
   return "";
 }
@@ -41,9 +44,12 @@ std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out(1);
   bool quoted = false;
   for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.emplace_back();
-    else if (c != '\r') out.back() += c;
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      out.emplace_back();
+    else if (c != '\r')
+      out.back() += c;
   }
   return out;
 }
@@ -55,12 +61,14 @@ struct CsvTable {
 };
 
 // '#' lines are comments (as in shared/reference/*.csv); the first other line is the header.
-bool read_csv(const std::string& path, CsvTable& t, io::Problems& problems, const std::string& key) {
+bool read_csv(const std::string& path, CsvTable& t, io::Problems& problems,
+              const std::string& key) {
   std::ifstream is(path);
   if (!is) {
-    problems.add(fmt::format("{}: cannot open (target.{}); give a path relative to the "
-                             "calibration file",
-                             path, key));
+    problems.add(
+        fmt::format("{}: cannot open (target.{}); give a path relative to the "
+                    "calibration file",
+                    path, key));
     return false;
   }
   std::string line;
@@ -68,7 +76,8 @@ bool read_csv(const std::string& path, CsvTable& t, io::Problems& problems, cons
   while (std::getline(is, line)) {
     ++n;
     if (line.empty() || line[0] == '#') continue;
-    if (t.header.empty()) t.header = split_csv(line);
+    if (t.header.empty())
+      t.header = split_csv(line);
     else {
       t.rows.push_back(split_csv(line));
       t.lines.push_back(n);
@@ -94,14 +103,17 @@ void read_levels(io::TableReader& t, const fs::path& base, Target& target) {
   const std::string points_csv = t.string("points_csv", "");
   const std::string prefix = t.string("levels_column", "sim");
   target.footprint_m = t.number("footprint_radius", 0.0, Range::non_negative(), "m");
-  if (csv.empty()) t.problem("levels_csv", "missing; the CSV of measured levels (point,PREFIX_<t>s,...)");
+  if (csv.empty())
+    t.problem("levels_csv", "missing; the CSV of measured levels (point,PREFIX_<t>s,...)");
   if (points_csv.empty())
-    t.problem("points_csv", "missing; a CSV point,x_m,y_m giving each lid point's position (silo axis at 0, 0)");
+    t.problem("points_csv",
+              "missing; a CSV point,x_m,y_m giving each lid point's position (silo axis at 0, 0)");
   if (csv.empty() || points_csv.empty()) return;
   io::Problems local;
   CsvTable levels, points;
   const std::string lpath = resolve(base, csv), ppath = resolve(base, points_csv);
-  if (!read_csv(lpath, levels, local, "levels_csv") | !read_csv(ppath, points, local, "points_csv")) {
+  if (!read_csv(lpath, levels, local, "levels_csv") |
+      !read_csv(ppath, points, local, "points_csv")) {
     for (const auto& l : local.lines()) t.problem("levels_csv", l);
     return;
   }
@@ -130,8 +142,8 @@ void read_levels(io::TableReader& t, const fs::path& base, Target& target) {
     const auto& row = points.rows[r];
     double x = 0, y = 0;
     if (row.size() < 3 || !parse_double(row[1], x) || !parse_double(row[2], y))
-      t.problem("points_csv", fmt::format("{}:{}: expected point,x_m,y_m with numbers", ppath,
-                                          points.lines[r]));
+      t.problem("points_csv",
+                fmt::format("{}:{}: expected point,x_m,y_m with numbers", ppath, points.lines[r]));
     else
       xy[row[0]] = {x, y};
   }
@@ -178,7 +190,8 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     for (double v : *seeds) {
       if (v != std::floor(v)) {
         root.problem("seeds", fmt::format("{:g} is not a whole number; seeds are fill seeds, e.g. "
-                                          "[1, 2, 3]", v));
+                                          "[1, 2, 3]",
+                                          v));
         continue;
       }
       const auto seed = static_cast<std::uint64_t>(v);
@@ -206,16 +219,19 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     if ((p.name == "damping_ratio") && p.max >= 1.0)
       t.problem("max", "damping_ratio is a fraction of critical damping; max must be < 1");
     for (const auto& q : spec.parameters)
-      if (q.name == p.name && !p.name.empty()) t.problem("name", fmt::format("\"{}\" is listed twice", p.name));
+      if (q.name == p.name && !p.name.empty())
+        t.problem("name", fmt::format("\"{}\" is listed twice", p.name));
     t.finish();
     spec.parameters.push_back(p);
   }
   if (auto t = root.table("target")) {
-    const auto kind = t->choice("kind", "", {"discharge_rate", "surface_levels", "angle_of_repose"});
+    const auto kind =
+        t->choice("kind", "", {"discharge_rate", "surface_levels", "angle_of_repose"});
     Target& g = spec.target;
     if (kind == "discharge_rate") {
       g.kind = Target::Kind::kDischargeRate;
-      g.discharge_rate_kg_s = t->required_number("discharge_rate_kg_s", Range::positive(), "kg/s", 1.0);
+      g.discharge_rate_kg_s =
+          t->required_number("discharge_rate_kg_s", Range::positive(), "kg/s", 1.0);
     } else if (kind == "surface_levels") {
       g.kind = Target::Kind::kSurfaceLevels;
       read_levels(*t, base, g);
@@ -227,20 +243,22 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     }
     t->finish();
   } else {
-    root.problem("target", "missing table [target] (kind = \"discharge_rate\", \"surface_levels\" "
-                           "or \"angle_of_repose\")");
+    root.problem("target",
+                 "missing table [target] (kind = \"discharge_rate\", \"surface_levels\" "
+                 "or \"angle_of_repose\")");
   }
   root.finish();
   if (scenario.empty()) {
-    problems.add(fmt::format("{}: key \"scenario\" is missing; give the silo scenario file to rerun "
-                             "(relative to this file)",
-                             path));
+    problems.add(
+        fmt::format("{}: key \"scenario\" is missing; give the silo scenario file to rerun "
+                    "(relative to this file)",
+                    path));
   } else {
     spec.scenario_path = resolve(base, scenario);
     std::ifstream is(spec.scenario_path, std::ios::binary);
     if (!is) {
-      problems.add(fmt::format("{}: scenario = \"{}\": cannot open {}", path, scenario,
-                               spec.scenario_path));
+      problems.add(
+          fmt::format("{}: scenario = \"{}\": cannot open {}", path, scenario, spec.scenario_path));
     } else {
       std::stringstream ss;
       ss << is.rdbuf();
@@ -254,10 +272,11 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   const double radius = silo.silo.geometry.radius_m;
   for (const auto& p : spec.target.points)
     if (std::hypot(p.x_m, p.y_m) > radius)
-      problems.add(fmt::format("{}: point \"{}\" at ({:g}, {:g}) m lies outside the silo wall "
-                               "(radius {:g} m in {}); give points_csv in the silo frame, axis at "
-                               "x = y = 0",
-                               path, p.name, p.x_m, p.y_m, radius, spec.scenario_path));
+      problems.add(
+          fmt::format("{}: point \"{}\" at ({:g}, {:g}) m lies outside the silo wall "
+                      "(radius {:g} m in {}); give points_csv in the silo frame, axis at "
+                      "x = y = 0",
+                      path, p.name, p.x_m, p.y_m, radius, spec.scenario_path));
   problems.throw_if_any();
   for (const auto& p : spec.parameters)
     if (p.name == "rolling_resistance" &&

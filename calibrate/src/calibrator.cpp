@@ -40,7 +40,8 @@ struct Search {
     if (static_cast<std::size_t>(index) < previous.size()) {
       e = previous[static_cast<std::size_t>(index)];
       for (std::size_t k = 0; k < p.size(); ++k)
-        if (std::abs(e.parameters[k] - p[k]) > 1e-9 * (spec.parameters[k].max - spec.parameters[k].min))
+        if (std::abs(e.parameters[k] - p[k]) >
+            1e-9 * (spec.parameters[k].max - spec.parameters[k].min))
           throw io::InputError(fmt::format(
               "the log's evaluation {} has {} = {:.17g} but the search now asks for {:.17g}: the "
               "log was written with other settings (parameters, bounds, algorithm or start); "
@@ -54,7 +55,8 @@ struct Search {
       if (on_new) on_new(e);
     }
     result.evaluations.push_back(e);
-    if (result.best < 0 || e.misfit < result.evaluations[static_cast<std::size_t>(result.best)].misfit)
+    if (result.best < 0 ||
+        e.misfit < result.evaluations[static_cast<std::size_t>(result.best)].misfit)
       result.best = index;
     return e.misfit;
   }
@@ -74,7 +76,8 @@ struct Search {
 
 }  // namespace
 
-CalibrationResult run_calibration(const CalibrationSpec& spec, const std::vector<Evaluation>& previous,
+CalibrationResult run_calibration(const CalibrationSpec& spec,
+                                  const std::vector<Evaluation>& previous,
                                   const Evaluator& evaluate,
                                   const std::function<void(const Evaluation&)>& on_new) {
   const auto n = static_cast<unsigned>(spec.parameters.size());
@@ -104,9 +107,10 @@ CalibrationResult run_calibration(const CalibrationSpec& spec, const std::vector
   } catch (const nlopt::forced_stop&) {  // the objective threw: rethrown below
     search.result.termination = optimize::nlopt_result_name(nlopt::FORCED_STOP);
   } catch (const std::invalid_argument& e) {
-    throw io::InputError(fmt::format("NLopt rejected the settings ({}): check algorithm, bounds "
-                                     "and initial_step",
-                                     e.what()));
+    throw io::InputError(
+        fmt::format("NLopt rejected the settings ({}): check algorithm, bounds "
+                    "and initial_step",
+                    e.what()));
   }
   if (search.error) std::rethrow_exception(search.error);
   return search.result;
@@ -117,7 +121,8 @@ std::string log_header(const CalibrationSpec& spec) {
   for (const auto& p : spec.parameters) h += "," + p.name;
   // With seeds the column names them, so a resume with other seeds is refused by the header.
   std::string measured = "measured";
-  if (!spec.seeds.empty()) measured += "_mean_of_seeds_" + fmt::format("{}", fmt::join(spec.seeds, "_"));
+  if (!spec.seeds.empty())
+    measured += "_mean_of_seeds_" + fmt::format("{}", fmt::join(spec.seeds, "_"));
   return h + "," + measured + ",misfit,wall_time_s,status\n";
 }
 
@@ -127,7 +132,8 @@ std::string log_row(const Evaluation& e) {
   std::string status = e.status;
   for (char& c : status)
     if (c == ',' || c == '\n' || c == '"') c = ';';
-  return row + fmt::format(",{:.17g},{:.17g},{:.3f},{}\n", e.measured, e.misfit, e.wall_time_s, status);
+  return row +
+         fmt::format(",{:.17g},{:.17g},{:.3f},{}\n", e.measured, e.misfit, e.wall_time_s, status);
 }
 
 std::vector<Evaluation> read_log(const std::string& path, const CalibrationSpec& spec) {
@@ -136,9 +142,10 @@ std::vector<Evaluation> read_log(const std::string& path, const CalibrationSpec&
   std::string line;
   std::getline(is, line);
   if (line + "\n" != log_header(spec))
-    throw io::InputError(fmt::format("{}: header \"{}\" does not match this calibration's "
-                                     "parameters (expected \"{}\"); calibrate into a new folder",
-                                     path, line, log_header(spec).substr(0, log_header(spec).size() - 1)));
+    throw io::InputError(
+        fmt::format("{}: header \"{}\" does not match this calibration's "
+                    "parameters (expected \"{}\"); calibrate into a new folder",
+                    path, line, log_header(spec).substr(0, log_header(spec).size() - 1)));
   std::vector<Evaluation> out;
   int n = 1;
   while (std::getline(is, line)) {
@@ -146,8 +153,10 @@ std::vector<Evaluation> read_log(const std::string& path, const CalibrationSpec&
     if (line.empty()) continue;
     std::vector<std::string> cells(1);
     for (char c : line) {
-      if (c == ',') cells.emplace_back();
-      else cells.back() += c;
+      if (c == ',')
+        cells.emplace_back();
+      else
+        cells.back() += c;
     }
     const std::size_t k = spec.parameters.size();
     Evaluation e;

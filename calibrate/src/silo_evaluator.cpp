@@ -18,7 +18,8 @@ namespace silosense::calibrate {
 
 namespace fs = std::filesystem;
 
-scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec, const std::vector<double>& values) {
+scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec,
+                                            const std::vector<double>& values) {
   auto s = scenario::parse_silo_scenario(spec.scenario_text, spec.scenario_path);
   const std::string& grain = s.silo.fill.material;
   const std::string& wall = s.silo.wall_material;
@@ -37,8 +38,8 @@ scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec, const s
     auto& times = s.silo.discharge.snapshot_times_s;
     times.insert(times.end(), spec.target.times_s.begin(), spec.target.times_s.end());
     std::sort(times.begin(), times.end());
-    s.silo.discharge.max_time_s = std::max(s.silo.discharge.max_time_s,
-                                           *std::max_element(times.begin(), times.end()) + 0.1);
+    s.silo.discharge.max_time_s =
+        std::max(s.silo.discharge.max_time_s, *std::max_element(times.begin(), times.end()) + 0.1);
   }
   return s;
 }
@@ -62,7 +63,8 @@ namespace {
 std::size_t nearest_frame(const io::SnapshotReader& reader, double t) {
   std::size_t best = 0;
   for (std::size_t k = 1; k < reader.frame_count(); ++k)
-    if (std::abs(reader.frames()[k].time_s - t) < std::abs(reader.frames()[best].time_s - t)) best = k;
+    if (std::abs(reader.frames()[k].time_s - t) < std::abs(reader.frames()[best].time_s - t))
+      best = k;
   return best;
 }
 
@@ -104,8 +106,8 @@ Measurement measure_run(const CalibrationSpec& spec, const scenario::SiloScenari
   const io::SiloGeometry& silo = scenario.silo.geometry;
   io::SnapshotReader reader(run);
   if (t.kind == Target::Kind::kDischargeRate) {
-    m.values = {fitted_flow_rate(reader.history(), summary.initial_mass_kg,
-                                 summary.mean_flow_rate_kg_s)};
+    m.values = {
+        fitted_flow_rate(reader.history(), summary.initial_mass_kg, summary.mean_flow_rate_kg_s)};
     if (summary.end == scenario::DischargeEnd::kJammed) m.status = "jammed";
   } else if (t.kind == Target::Kind::kAngleOfRepose) {
     const auto frame = reader.frame(t.surface == "settled" ? 0 : reader.frame_count() - 1);

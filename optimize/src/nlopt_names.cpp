@@ -14,13 +14,11 @@ struct NamedAlgorithm {
   const char* name;
   nlopt::algorithm algorithm;
 };
-constexpr NamedAlgorithm kAlgorithms[] = {{"bobyqa", nlopt::LN_BOBYQA},
-                                          {"cobyla", nlopt::LN_COBYLA},
-                                          {"neldermead", nlopt::LN_NELDERMEAD},
-                                          {"direct-l", nlopt::GN_DIRECT_L},
-                                          {"crs2", nlopt::GN_CRS2_LM},
-                                          {"isres", nlopt::GN_ISRES},
-                                          {"mlsl", nlopt::G_MLSL_LDS}};
+constexpr NamedAlgorithm kAlgorithms[] = {
+    {"bobyqa", nlopt::LN_BOBYQA},         {"cobyla", nlopt::LN_COBYLA},
+    {"neldermead", nlopt::LN_NELDERMEAD}, {"direct-l", nlopt::GN_DIRECT_L},
+    {"crs2", nlopt::GN_CRS2_LM},          {"isres", nlopt::GN_ISRES},
+    {"mlsl", nlopt::G_MLSL_LDS}};
 
 }  // namespace
 
@@ -43,15 +41,24 @@ int nlopt_algorithm_code(std::string_view name) {
 
 std::string nlopt_result_name(int code) {
   switch (static_cast<nlopt::result>(code)) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime reached";
-    case nlopt::ROUNDOFF_LIMITED: return "roundoff limited";
-    case nlopt::FORCED_STOP: return "stopped by callback";
-    default: return fmt::format("nlopt code {}", code);
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "maxeval reached";
+    case nlopt::MAXTIME_REACHED:
+      return "maxtime reached";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "roundoff limited";
+    case nlopt::FORCED_STOP:
+      return "stopped by callback";
+    default:
+      return fmt::format("nlopt code {}", code);
   }
 }
 

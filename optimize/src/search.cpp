@@ -1,9 +1,10 @@
 #include "silosense/optimize/search.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <nlopt.hpp>
 #include <numbers>
@@ -46,7 +47,9 @@ nlopt::algorithm local_nlopt(LocalAlgorithm a) {
 class Problem {
  public:
   Problem(const Objective& objective, const SearchOptions& options, int k)
-      : objective_(objective), options_(options), k_(k),
+      : objective_(objective),
+        options_(options),
+        k_(k),
         r_max_(objective.silo_radius_m() - options.constraints.wall_clearance_m),
         fixed_(options.rotational_symmetry == 0),
         first_sector_(options.rotational_symmetry >= 2 ? kTwoPi / options.rotational_symmetry
@@ -87,7 +90,8 @@ class Problem {
 
   double operator()(const double* x) {
     const Layout l = layout(x);
-    const double f = objective_.value(l) + options_.penalty_per_m * options_.constraints.violation_m(l);
+    const double f =
+        objective_.value(l) + options_.penalty_per_m * options_.constraints.violation_m(l);
     ++evaluations_;
     const double penalised = std::isfinite(f) ? f : std::numeric_limits<double>::max();
     if (penalised < best_value_) {
@@ -190,8 +194,8 @@ GlobalAlgorithm parse_global_algorithm(const std::string& name) {
   for (const NamedGlobal& n : kGlobals) {
     if (name == n.name) return n.algorithm;
   }
-  throw io::InputError(fmt::format(
-      "unknown global algorithm '{}'; valid: direct-l, crs2, isres, mlsl, none", name));
+  throw io::InputError(
+      fmt::format("unknown global algorithm '{}'; valid: direct-l, crs2, isres, mlsl, none", name));
 }
 
 LocalAlgorithm parse_local_algorithm(const std::string& name) {
@@ -212,13 +216,15 @@ int max_feasible_sensors(double silo_radius_m, const MountConstraints& constrain
 
 io::Problems SearchOptions::check(double silo_radius_m, const std::string& where) const {
   io::Problems p = constraints.check(silo_radius_m, where);
-  if (min_sensors < 1) p.add(fmt::format("{}: min_sensors = {} must be at least 1", where, min_sensors));
+  if (min_sensors < 1)
+    p.add(fmt::format("{}: min_sensors = {} must be at least 1", where, min_sensors));
   if (max_sensors < min_sensors) {
     p.add(fmt::format("{}: max_sensors = {} must be >= min_sensors = {}", where, max_sensors,
                       min_sensors));
   }
   if (global == GlobalAlgorithm::kNone && local == LocalAlgorithm::kNone) {
-    p.add(fmt::format("{}: global and local algorithm are both 'none'; nothing would search", where));
+    p.add(
+        fmt::format("{}: global and local algorithm are both 'none'; nothing would search", where));
   }
   if (global_restarts < 1) {
     p.add(fmt::format("{}: global_restarts = {} must be at least 1", where, global_restarts));
@@ -231,18 +237,24 @@ io::Problems SearchOptions::check(double silo_radius_m, const std::string& where
     p.add(fmt::format("{}: local_evaluations = {} must be at least 1", where, local_evaluations));
   }
   if (rotational_symmetry < 0) {
-    p.add(fmt::format("{}: rotational_symmetry = {} must be 0 (axisymmetric), 1 (none) or the "
-                      "number n of evenly spaced gate angles", where, rotational_symmetry));
+    p.add(
+        fmt::format("{}: rotational_symmetry = {} must be 0 (axisymmetric), 1 (none) or the "
+                    "number n of evenly spaced gate angles",
+                    where, rotational_symmetry));
   }
-  if (random_starts < 0) p.add(fmt::format("{}: random_starts = {} must be >= 0", where, random_starts));
+  if (random_starts < 0)
+    p.add(fmt::format("{}: random_starts = {} must be >= 0", where, random_starts));
   if (!(tolerance > 0.0)) p.add(fmt::format("{}: tolerance = {} must be > 0", where, tolerance));
-  if (!(penalty_per_m > 0.0)) p.add(fmt::format("{}: penalty_per_m = {} must be > 0", where, penalty_per_m));
+  if (!(penalty_per_m > 0.0))
+    p.add(fmt::format("{}: penalty_per_m = {} must be > 0", where, penalty_per_m));
   if (p.empty()) {
     const int fit = max_feasible_sensors(silo_radius_m, constraints);
     if (max_sensors > fit) {
-      p.add(fmt::format("{}: {} sensors cannot keep min_spacing_m = {} m within r <= {} m (at most "
-                        "{} fit); lower --sensors or the spacing", where, max_sensors,
-                        constraints.min_spacing_m, silo_radius_m - constraints.wall_clearance_m, fit));
+      p.add(
+          fmt::format("{}: {} sensors cannot keep min_spacing_m = {} m within r <= {} m (at most "
+                      "{} fit); lower --sensors or the spacing",
+                      where, max_sensors, constraints.min_spacing_m,
+                      silo_radius_m - constraints.wall_clearance_m, fit));
     }
   }
   return p;
@@ -261,9 +273,8 @@ std::string SearchSummary::brief_report() const {
                                 s.theta_rad * 180.0 / std::numbers::pi));
   }
   return fmt::format("k={}: objective {:.4f} %{}, {} | {} evaluations, {:.2f} s, {}+{}: {}",
-                     sensors, 100.0 * value, feasible ? "" : " (INFEASIBLE)",
-                     fmt::join(where, " "), evaluations, wall_time_s, global_algorithm,
-                     local_algorithm, termination);
+                     sensors, 100.0 * value, feasible ? "" : " (INFEASIBLE)", fmt::join(where, " "),
+                     evaluations, wall_time_s, global_algorithm, local_algorithm, termination);
 }
 
 SearchSummary search_layout(const Objective& objective, int sensors, const SearchOptions& options) {
@@ -345,7 +356,8 @@ SearchSummary search_layout(const Objective& objective, int sensors, const Searc
   summary.evaluations = problem.evaluations_;
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (options.callback) options.callback({sensors, "done", problem.evaluations_, problem.best_value_});
+  if (options.callback)
+    options.callback({sensors, "done", problem.evaluations_, problem.best_value_});
   return summary;
 }
 

@@ -23,18 +23,21 @@ HeapAngle measure_heap_angle(const io::Frame& frame, const io::SiloGeometry& sil
     n += 1.0;
   }
   if (n == 0.0)
-    throw io::InputError(fmt::format("frame at t = {:g} s: no grain above the floor, no heap to "
-                                     "measure", frame.time_s));
+    throw io::InputError(
+        fmt::format("frame at t = {:g} s: no grain above the floor, no heap to "
+                    "measure",
+                    frame.time_s));
   out.axis[0] /= n;
   out.axis[1] /= n;
   out.mean_diameter_m /= n;
   if (options.in_silo) {
     if (!(options.radius_low >= 0.0 && options.radius_low < options.radius_high &&
           options.radius_high <= 1.0))
-      throw io::InputError(fmt::format("heap angle in a silo: radius_low = {:g} and radius_high = "
-                                       "{:g} must satisfy 0 <= radius_low < radius_high <= 1 "
-                                       "(fractions of the silo radius)",
-                                       options.radius_low, options.radius_high));
+      throw io::InputError(
+          fmt::format("heap angle in a silo: radius_low = {:g} and radius_high = "
+                      "{:g} must satisfy 0 <= radius_low < radius_high <= 1 "
+                      "(fractions of the silo radius)",
+                      options.radius_low, options.radius_high));
     out.axis = {0.0, 0.0};
   }
   const double d = out.mean_diameter_m;
@@ -85,8 +88,9 @@ HeapAngle measure_heap_angle(const io::Frame& frame, const io::SiloGeometry& sil
     if (held < 3)
       throw io::InputError(fmt::format(
           "frame at t = {:g} s: no bed surface to fit (grains in {} profile bins between {:g} R "
-          "and {:g} R, fewer than 3; {} grains above the floor)", frame.time_s, held,
-          options.radius_low, options.radius_high, static_cast<std::size_t>(n)));
+          "and {:g} R, fewer than 3; {} grains above the floor)",
+          frame.time_s, held, options.radius_low, options.radius_high,
+          static_cast<std::size_t>(n)));
   } else {
     std::size_t first = 0;
     while (first < bins && mean(first) >= options.band_high * out.peak_m) ++first;
@@ -101,7 +105,8 @@ HeapAngle measure_heap_angle(const io::Frame& frame, const io::SiloGeometry& sil
       throw io::InputError(fmt::format(
           "frame at t = {:g} s: no heap flank to fit (peak {:.3g} m, flank {:.3g}-{:.3g} m: fewer "
           "than 3 profile bins between {:g} and {:g} of the peak); the bed is flat or a single "
-          "layer", frame.time_s, out.peak_m, out.flank_in_m, out.flank_out_m, options.band_low,
+          "layer",
+          frame.time_s, out.peak_m, out.flank_in_m, out.flank_out_m, options.band_low,
           options.band_high));
   }
 

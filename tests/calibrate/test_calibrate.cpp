@@ -49,7 +49,8 @@ TEST_P(Algorithms, FindTheMinimumOfABowl) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Calibrate, Algorithms, ::testing::Values("bobyqa", "cobyla", "neldermead"));
+INSTANTIATE_TEST_SUITE_P(Calibrate, Algorithms,
+                         ::testing::Values("bobyqa", "cobyla", "neldermead"));
 
 TEST(Calibrate, OneParameterBobyqa) {
   CalibrationSpec s = quadratic_spec("bobyqa", 60);
@@ -125,8 +126,10 @@ TEST(SurfaceMeasure, DiscRestingOnASphere) {
   f.radius = {0.02};
   f.velocity = {{0, 0, 0}};
   EXPECT_NEAR(lid_level(f, 0.0, 0.0, 0.0, 0.0), 0.32, 1e-12);
-  EXPECT_NEAR(lid_level(f, 0.012, 0.0, 0.0, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.012 * 0.012), 1e-12);
-  EXPECT_NEAR(lid_level(f, 0.03, 0.0, 0.015, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.015 * 0.015), 1e-12);
+  EXPECT_NEAR(lid_level(f, 0.012, 0.0, 0.0, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.012 * 0.012),
+              1e-12);
+  EXPECT_NEAR(lid_level(f, 0.03, 0.0, 0.015, 0.0), 0.30 + std::sqrt(0.02 * 0.02 - 0.015 * 0.015),
+              1e-12);
   EXPECT_NEAR(lid_level(f, 0.01, 0.0, 0.015, 0.0), 0.32, 1e-12);
   EXPECT_NEAR(lid_level(f, 0.05, 0.0, 0.0, 0.1), 0.0, 1e-12);  // empty column: the floor
 }
@@ -173,9 +176,10 @@ TEST(CalibrationSpec, ReadsLevelsInTheThesisTableForm) {
              "p01,0.598,0.557,0.514,0.399,0.275,\"0.461 0.456 0.417 0.343\"\n"
              "p02,0.63,0.58,0.52,0.39,0.257,\"0.478 0.451 0.451 0.368\"\n");
   write_file(dir + "points.csv", "point,x_m,y_m\np01,0.5,0.0\np02,0.0,-0.4\n");
-  const std::string cal = "scenario = \"silo.toml\"\n[[parameter]]\nname = \"wall_friction\"\n"
-                          "min = 0.1\nmax = 0.7\n[target]\nkind = \"surface_levels\"\n"
-                          "levels_csv = \"levels.csv\"\npoints_csv = \"points.csv\"\n";
+  const std::string cal =
+      "scenario = \"silo.toml\"\n[[parameter]]\nname = \"wall_friction\"\n"
+      "min = 0.1\nmax = 0.7\n[target]\nkind = \"surface_levels\"\n"
+      "levels_csv = \"levels.csv\"\npoints_csv = \"points.csv\"\n";
   write_file(dir + "cal.toml", cal);
   const auto spec = read_calibration_spec(dir + "cal.toml");
   ASSERT_EQ(spec.target.kind, Target::Kind::kSurfaceLevels);
@@ -212,7 +216,8 @@ TEST(CalibrationSpec, ReadsLevelsInTheThesisTableForm) {
     FAIL() << "expected io::InputError";
   } catch (const io::InputError& e) {
     const std::string all = e.what();
-    EXPECT_NE(all.find("point \"p02\" at (0, -0.9) m lies outside the silo wall"), std::string::npos)
+    EXPECT_NE(all.find("point \"p02\" at (0, -0.9) m lies outside the silo wall"),
+              std::string::npos)
         << all;
   }
 }
@@ -223,17 +228,20 @@ TEST(CalibrationSpec, SeedsAndHeapFit) {
   const std::string dir = ::testing::TempDir();
   write_file(dir + "silo.toml", kSilo);
   const std::string head = "scenario = \"silo.toml\"\n";
-  const std::string tail = "[[parameter]]\nname = \"particle_friction\"\nmin = 0.1\nmax = 0.7\n"
-                           "[target]\nkind = \"angle_of_repose\"\nangle_deg = 25.0\nfit = \"heap\"\n";
+  const std::string tail =
+      "[[parameter]]\nname = \"particle_friction\"\nmin = 0.1\nmax = 0.7\n"
+      "[target]\nkind = \"angle_of_repose\"\nangle_deg = 25.0\nfit = \"heap\"\n";
   write_file(dir + "seeds.toml", head + "seeds = [3, 1, 2]\n" + tail);
   const auto spec = read_calibration_spec(dir + "seeds.toml");
   EXPECT_EQ(spec.seeds, (std::vector<std::uint64_t>{3, 1, 2}));
   EXPECT_EQ(spec.target.fit, "heap");
-  EXPECT_EQ(log_header(spec), "index,particle_friction,measured_mean_of_seeds_3_1_2,misfit,wall_time_s,status\n");
+  EXPECT_EQ(log_header(spec),
+            "index,particle_friction,measured_mean_of_seeds_3_1_2,misfit,wall_time_s,status\n");
   write_file(dir + "seeds.toml", head + tail);
   EXPECT_EQ(log_header(read_calibration_spec(dir + "seeds.toml")),
             "index,particle_friction,measured,misfit,wall_time_s,status\n");
-  for (const char* bad : {"seeds = [1.5]\n", "seeds = [2, 2]\n", "seeds = []\n", "seeds = [-1]\n"}) {
+  for (const char* bad :
+       {"seeds = [1.5]\n", "seeds = [2, 2]\n", "seeds = []\n", "seeds = [-1]\n"}) {
     write_file(dir + "seeds.toml", head + bad + tail);
     try {
       read_calibration_spec(dir + "seeds.toml");

@@ -77,13 +77,14 @@ std::size_t count_lines(const std::string& s) {
 TEST(CalibrateCli, BadInputNamesTheKeyAndExits2) {
   write_text(temp_path("tiny_silo.toml"), kTinySilo);
   write_text(temp_path("bad.toml"), calibration(2, "friction"));
-  auto r = run_silosense(fmt::format("calibrate {} -o {}", quoted(temp_path("bad.toml")),
-                                     quoted(temp_path("out"))));
+  auto r = run_silosense(
+      fmt::format("calibrate {} -o {}", quoted(temp_path("bad.toml")), quoted(temp_path("out"))));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("parameter[0].name"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("particle_friction"), std::string::npos) << r.err;
 
-  write_text(temp_path("no_scenario.toml"), "max_evaluations = 2\n[target]\nkind = \"discharge_rate\"\n");
+  write_text(temp_path("no_scenario.toml"),
+             "max_evaluations = 2\n[target]\nkind = \"discharge_rate\"\n");
   r = run_silosense(fmt::format("calibrate {} -o {}", quoted(temp_path("no_scenario.toml")),
                                 quoted(temp_path("out"))));
   EXPECT_EQ(r.code, 2) << r.err;
@@ -91,9 +92,10 @@ TEST(CalibrateCli, BadInputNamesTheKeyAndExits2) {
   EXPECT_NE(r.err.find("[[parameter]]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("discharge_rate_kg_s"), std::string::npos) << r.err;
 
-  write_text(temp_path("bad_fit.toml"),
-             "scenario = \"tiny_silo.toml\"\n[[parameter]]\nname = \"particle_friction\"\nmin = 0.2\n"
-             "max = 0.8\n[target]\nkind = \"angle_of_repose\"\nangle_deg = 25.0\nfit = \"cone\"\n");
+  write_text(
+      temp_path("bad_fit.toml"),
+      "scenario = \"tiny_silo.toml\"\n[[parameter]]\nname = \"particle_friction\"\nmin = 0.2\n"
+      "max = 0.8\n[target]\nkind = \"angle_of_repose\"\nangle_deg = 25.0\nfit = \"cone\"\n");
   r = run_silosense(fmt::format("calibrate {} -o {}", quoted(temp_path("bad_fit.toml")),
                                 quoted(temp_path("out"))));
   EXPECT_EQ(r.code, 2) << r.err;
@@ -106,8 +108,8 @@ TEST(CalibrateCli, TinySiloDischargeRateResumes) {
   write_text(temp_path("cal.toml"), calibration(2));
   const std::string out = temp_path("out");
   std::filesystem::remove_all(out);
-  auto r = run_silosense(fmt::format("calibrate {} -o {} --threads 1 -q", quoted(temp_path("cal.toml")),
-                                     quoted(out)));
+  auto r = run_silosense(
+      fmt::format("calibrate {} -o {} --threads 1 -q", quoted(temp_path("cal.toml")), quoted(out)));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string first = read_text(out + "/evaluations.csv");
   EXPECT_EQ(count_lines(first), 3u) << first;  // header + 2 evaluations
@@ -120,8 +122,8 @@ TEST(CalibrateCli, TinySiloDischargeRateResumes) {
   // Continued to 3 evaluations: 2 replayed (not rerun), 1 new; the logged
   // rows are kept as they were.
   write_text(temp_path("cal.toml"), calibration(3));
-  r = run_silosense(fmt::format("calibrate {} -o {} --threads 1 --resume", quoted(temp_path("cal.toml")),
-                                quoted(out)));
+  r = run_silosense(fmt::format("calibrate {} -o {} --threads 1 --resume",
+                                quoted(temp_path("cal.toml")), quoted(out)));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("3 evaluations, 2 replayed"), std::string::npos) << r.out;
   const std::string second = read_text(out + "/evaluations.csv");

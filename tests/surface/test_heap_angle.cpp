@@ -74,7 +74,8 @@ TEST(HeapAngle, FlatBedOrEmptyFrameIsAnInputError) {
     surface::measure_heap_angle(below, surface::test::silo(0.5));
     FAIL() << "no heap";
   } catch (const io::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no grain above the floor"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no grain above the floor"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -17,13 +17,13 @@ struct Evaluation {
   double measured = 0.0;           // kg/s, m (RMS level) or deg
   double misfit = 0.0;             // what is minimised
   double wall_time_s = 0.0;
-  std::string status = "ok";       // "ok", or why the run failed (then misfit is a penalty)
+  std::string status = "ok";  // "ok", or why the run failed (then misfit is a penalty)
 };
 
 struct CalibrationResult {
   std::vector<Evaluation> evaluations;
-  int best = -1;          // index into evaluations
-  int replayed = 0;       // taken from the log, not rerun
+  int best = -1;     // index into evaluations
+  int replayed = 0;  // taken from the log, not rerun
   std::string termination;
 };
 
@@ -32,7 +32,8 @@ using Evaluator = std::function<Evaluation(int index, const std::vector<double>&
 // Runs the search. `previous` are logged evaluations to replay (they must be the first ones the
 // search asks for: otherwise io::InputError, as the log was made with other settings);
 // `on_new` sees each fresh evaluation as soon as it is done (append it to the log there).
-CalibrationResult run_calibration(const CalibrationSpec& spec, const std::vector<Evaluation>& previous,
+CalibrationResult run_calibration(const CalibrationSpec& spec,
+                                  const std::vector<Evaluation>& previous,
                                   const Evaluator& evaluate,
                                   const std::function<void(const Evaluation&)>& on_new = {});
 

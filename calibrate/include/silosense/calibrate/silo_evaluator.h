@@ -12,7 +12,8 @@ namespace silosense::calibrate {
 
 // The scenario with `values` (in the order of spec.parameters) written into its materials, and
 // snapshot times added for a surface-level target.
-scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec, const std::vector<double>& values);
+scenario::SiloScenario substituted_scenario(const CalibrationSpec& spec,
+                                            const std::vector<double>& values);
 
 // The lid sensor that reads a surface-level target at `point`: a plumb-bob disc of radius
 // footprint_m resting on the bed, or a laser ray when footprint_m is 0.

@@ -31,12 +31,12 @@ struct HeapAngle {
   double peak_m = 0.0;        // mean height within one mean diameter of the axis
   double flank_in_m = 0.0;    // fitted radial band
   double flank_out_m = 0.0;
-  double toe_m = 0.0;         // first radius where the binned height falls below 5 % of the peak
-                              // (a free heap; 0 with in_silo)
+  double toe_m = 0.0;  // first radius where the binned height falls below 5 % of the peak
+                       // (a free heap; 0 with in_silo)
   double mean_diameter_m = 0.0;
   // Heap axis: mean x, y of the grains above the floor (a free heap), the silo's axis (in_silo).
   std::array<double, 2> axis{};
-  std::size_t points = 0;        // grid points in the fit
+  std::size_t points = 0;  // grid points in the fit
 };
 
 // Throws io::InputError when the frame has no grain above the floor, or when there is no flank
