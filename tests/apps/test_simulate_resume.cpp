@@ -242,7 +242,7 @@ TEST(SimulateResume, StaleOrForeignCheckpointsAreInputErrors) {
   // Stale: its run file now holds another scenario's run. The message names the checkpoint and
   // says the scenario differs.
   const auto other = temp_path("other.h5");
-  const auto generic = std::string(SILOSENSE_SOURCE_DIR) + "/tests/dem/data/drop_test.toml";
+  const auto generic = std::string(SILOSENSE_SOURCE_DIR) + "/tests/scenario/data/drop_test.toml";
   auto r = run_silosense(fmt::format("simulate {} -o {} -q", quoted(generic), quoted(other)));
   ASSERT_EQ(r.code, 0) << r.err;
   expect_refused(
