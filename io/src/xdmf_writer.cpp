@@ -6,32 +6,11 @@
 #include <fstream>
 
 #include "silosense/io/errors.h"
+#include "silosense/io/markup.h"
 
 namespace silosense::io {
 
 namespace {
-std::string xml_escape(const std::string& in) {
-  std::string out;
-  for (char c : in) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string data_item(const std::string& h5, const std::string& frame, const char* dataset,
                       std::size_t n, int cols, const char* number_type, int precision) {
@@ -46,7 +25,7 @@ std::string data_item(const std::string& h5, const std::string& frame, const cha
 void write_xdmf(const std::string& xmf_path, const std::string& h5_path,
                 const std::vector<XdmfFrame>& frames) {
   // The sidecar sits beside the .h5, so it references it by file name only.
-  const std::string h5 = xml_escape(std::filesystem::path(h5_path).filename().string());
+  const std::string h5 = markup_escape(std::filesystem::path(h5_path).filename().string());
   std::string out =
       "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
       "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";

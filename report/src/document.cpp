@@ -25,10 +25,10 @@ std::string inline_html(const std::string& text) {
         out += '`';
         continue;
       }
-      out += "<code>" + html_escape(text.substr(i + 1, end - i - 1)) + "</code>";
+      out += "<code>" + io::markup_escape(text.substr(i + 1, end - i - 1)) + "</code>";
       i = end;
     } else {
-      out += html_escape(std::string(1, text[i]));
+      out += io::markup_escape(std::string(1, text[i]));
     }
   }
   return open ? out + "</b>" : out;
@@ -158,7 +158,7 @@ std::string Document::html(const std::string& title, const std::string& subtitle
     switch (b.kind) {
       case Block::Kind::kHeading:
         if (b.level == 2)
-          nav += fmt::format("<a href=\"#{}\">{}</a>", b.anchor, html_escape(b.text));
+          nav += fmt::format("<a href=\"#{}\">{}</a>", b.anchor, io::markup_escape(b.text));
         body +=
             fmt::format("<h{0} id=\"{1}\">{2}</h{0}>\n", b.level, b.anchor, inline_html(b.text));
         break;
@@ -176,7 +176,7 @@ std::string Document::html(const std::string& title, const std::string& subtitle
         body += "</ul></div>\n";
         break;
       case Block::Kind::kCode:
-        body += "<pre>" + html_escape(b.text) + "</pre>\n";
+        body += "<pre>" + io::markup_escape(b.text) + "</pre>\n";
         break;
       case Block::Kind::kFigure:
         body += fmt::format(
@@ -200,7 +200,7 @@ std::string Document::html(const std::string& title, const std::string& subtitle
       "files; "
       "tables as CSV and JSON in tables/, figures with their gnuplot scripts in plots/.</footer>\n"
       "<script>{5}</script>\n</body>\n</html>\n",
-      html_escape(title), kCss, html_escape(subtitle), nav, body, kScript);
+      io::markup_escape(title), kCss, io::markup_escape(subtitle), nav, body, kScript);
 }
 
 std::string Document::markdown(const std::string& title, const std::string& subtitle) const {

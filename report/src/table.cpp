@@ -56,30 +56,6 @@ Cell Cell::percent(double fraction, int decimals) {
 
 Cell Cell::integer(long long v) { return {fmt::format("{}", v), static_cast<double>(v)}; }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
 std::string Table::to_csv() const {
   std::string out;
   for (std::size_t c = 0; c < columns.size(); ++c) {
@@ -143,10 +119,11 @@ std::string Table::to_html() const {
   std::string out = fmt::format(
       "<div class=\"table-wrap\" id=\"tab-{}\"><div class=\"tcap\"><b>{}.</b> {}</div>\n"
       "<div class=\"scroll\"><table>\n<thead>",
-      html_escape(id), html_escape(title), html_escape(caption));
+      io::markup_escape(id), io::markup_escape(title), io::markup_escape(caption));
   auto name_unit = [](const Column& c) {
-    return html_escape(c.name) +
-           (c.unit.empty() ? "" : " <span class=\"unit\">[" + html_escape(c.unit) + "]</span>");
+    return io::markup_escape(c.name) +
+           (c.unit.empty() ? ""
+                           : " <span class=\"unit\">[" + io::markup_escape(c.unit) + "]</span>");
   };
   if (has_groups(columns)) {
     // Two header rows: the group spans its columns, ungrouped columns span both rows.
@@ -161,7 +138,7 @@ std::string Table::to_html() const {
       while (e < columns.size() && columns[e].group == columns[c].group)
         bottom += "<th>" + name_unit(columns[e++]) + "</th>";
       top += fmt::format("<th colspan=\"{}\" class=\"group\">{}</th>", e - c,
-                         html_escape(columns[c].group));
+                         io::markup_escape(columns[c].group));
       c = e;
     }
     out += top + "</tr>\n" + bottom + "</tr>";
@@ -175,7 +152,7 @@ std::string Table::to_html() const {
     out += "<tr>";
     for (std::size_t c = 0; c < row.size(); ++c) {
       out += row[c].value ? "<td class=\"num\">" : "<td>";
-      out += html_escape(row[c].text) + "</td>";
+      out += io::markup_escape(row[c].text) + "</td>";
     }
     out += "</tr>\n";
   }

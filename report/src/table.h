@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "silosense/io/markup.h"
+
 namespace silosense::report {
 
 struct Cell {
@@ -39,8 +41,5 @@ struct Table {
   std::string to_markdown() const;
   std::string to_html() const;
 };
-
-// Escapes &, <, >, " for HTML text and attributes.
-std::string html_escape(const std::string& s);
 
 }  // namespace silosense::report
