@@ -116,8 +116,9 @@ const std::map<std::string, Builder>& builders() {
       {"dump.lammps",
        {{},
         [] {
-          write_text((fixture_dir() / "dump.lammps").string(),
-                     liggghts_frame(0, 48, 0.0, 0.0, 0.0) + liggghts_frame(1000, 48, 0.0, 0.0, 0.0));
+          write_text(
+              (fixture_dir() / "dump.lammps").string(),
+              liggghts_frame(0, 48, 0.0, 0.0, 0.0) + liggghts_frame(1000, 48, 0.0, 0.0, 0.0));
         }}},
   };
   return b;

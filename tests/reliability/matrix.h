@@ -16,12 +16,12 @@
 namespace silosense::test {
 
 struct Case {
-  std::string name;                   // [A-Za-z0-9_]: becomes the ctest name
+  std::string name;                     // [A-Za-z0-9_]: becomes the ctest name
   std::vector<std::string> fixtures{};  // shared inputs (fixture names) copied into the folder
   std::function<void(const std::string& dir)> setup{};  // writes or damages files there
-  std::string args{};                 // silosense's arguments, run in the case's folder
+  std::string args{};  // silosense's arguments, run in the case's folder
   int exit_code = 2;
-  std::vector<std::string> message{};  // fragments that must all appear on stderr
+  std::vector<std::string> message{};    // fragments that must all appear on stderr
   std::vector<std::string> unchanged{};  // files (relative) whose bytes must not change
   std::vector<std::string> absent{};     // files (relative) that must not exist afterwards
   int timeout_s = 120;
@@ -61,10 +61,9 @@ void flip_byte(const std::string& path, long offset);
 }  // namespace silosense::test
 
 // Registers a list of cases as a parameterized suite: SILOSENSE_MATRIX(Area, area_cases()).
-#define SILOSENSE_MATRIX(Area, list)                                                     \
-  class Area : public ::testing::TestWithParam<::silosense::test::Case> {};              \
-  TEST_P(Area, Case) { ::silosense::test::run_case(GetParam()); }                        \
-  INSTANTIATE_TEST_SUITE_P(Reliability, Area, ::testing::ValuesIn(list),                 \
-                           [](const ::testing::TestParamInfo<::silosense::test::Case>& i) { \
-                             return i.param.name;                                        \
-                           })
+#define SILOSENSE_MATRIX(Area, list)                                        \
+  class Area : public ::testing::TestWithParam<::silosense::test::Case> {}; \
+  TEST_P(Area, Case) { ::silosense::test::run_case(GetParam()); }           \
+  INSTANTIATE_TEST_SUITE_P(                                                 \
+      Reliability, Area, ::testing::ValuesIn(list),                         \
+      [](const ::testing::TestParamInfo<::silosense::test::Case>& i) { return i.param.name; })
