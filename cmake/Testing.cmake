@@ -1,8 +1,9 @@
 include(GoogleTest)
-# silosense_test(NAME SOURCES ... LIBS ... LABEL unit|verification|regression|long)
+# silosense_test(NAME SOURCES ... LIBS ... LABEL unit|verification|regression|long [TIMEOUT s]
+#                [COST s]): COST, about a case's seconds, makes ctest -j start the long ones first.
 # One GoogleTest executable; each TEST() becomes a ctest case carrying the label.
 function(silosense_test name)
-  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT;COST" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
     message(FATAL_ERROR "silosense_test(${name}): LABEL is required")
   endif()
@@ -18,6 +19,9 @@ function(silosense_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
   add_executable(${name} ${T_SOURCES})
   # tests/support: helpers shared by the tests of several modules (presets, tolerances).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -30,7 +34,7 @@ function(silosense_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   # Scratch files go under the build tree, so two trees testing at once never share a path.
   file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} COST ${T_COST}
                        ENVIRONMENT "TMPDIR=${PROJECT_BINARY_DIR}/tmp"
                        DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()

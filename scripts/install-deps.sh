@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config clang-format
+  build-essential cmake pkg-config clang-format ccache
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libnlopt-cxx-dev libnlopt-dev
   libhdf5-dev hdf5-tools
