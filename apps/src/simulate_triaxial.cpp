@@ -5,11 +5,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "command.h"
+#include "silosense/io/atomic_file.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
+#include "silosense/io/run_output.h"
 #include "silosense/report/gnuplot.h"
 #include "silosense/scenario/triaxial.h"
 
@@ -25,14 +26,9 @@ fs::path output_stem(const std::string& output) {
   return p;
 }
 
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream os(path, std::ios::binary | std::ios::trunc);
-  os << text;
-  if (!os)
-    throw io::InputError(
-        fmt::format("{}: cannot write; check that the folder exists and is "
-                    "writable (-o)",
-                    path.string()));
+// Whole or not at all: a failed write leaves the previous file as it was.
+void write_file(const fs::path& path, const std::string& text, const std::string& what) {
+  io::write_file_atomically(path.string(), text, what);
 }
 
 std::string samples_csv(const scenario::TriaxialResult& r) {
@@ -115,6 +111,11 @@ int simulate_triaxial(const io::TomlDocument& doc, const std::string& output, in
   if (!fs::is_directory(dir))
     throw io::InputError(
         fmt::format("-o {}: folder {} does not exist; create it first", output, dir.string()));
+  const std::string id = stem.filename().string();
+  for (const char* ext : {".csv", ".json", ".png", ".gp"})
+    io::refuse_output_over_input((dir / (id + ext)).string(), "-o", {doc.path});
+  const io::OutputLock lock((dir / id).string(), "-o",
+                            fmt::format("silosense simulate {} -o {}", doc.path, output));
   scenario::TriaxialOptions options;
   options.threads = threads;
   auto last = std::chrono::steady_clock::now();
@@ -128,9 +129,8 @@ int simulate_triaxial(const io::TomlDocument& doc, const std::string& output, in
       std::fflush(stderr);
     };
   const auto r = scenario::run_triaxial(scenario, options);
-  const std::string id = stem.filename().string();
-  write_file(dir / (id + ".csv"), samples_csv(r));
-  write_file(dir / (id + ".json"), summary_json(scenario, r));
+  write_file(dir / (id + ".csv"), samples_csv(r), "the triaxial samples");
+  write_file(dir / (id + ".json"), summary_json(scenario, r), "the triaxial summary");
   std::string figure = "no figure";
   try {
     figure = report::render_figure(report::find_gnuplot(), dir.string(),

@@ -190,6 +190,7 @@ class SiloDriver {
     io::Checkpoint c;
     c.put("run.scenario_name", s_.name);
     c.put("run.scenario_text", s_.text);
+    c.put("run.scenario_hash", io::content_hash(s_.text));
     for (const auto& [key, text] : options_.checkpoint_texts) c.put(key, text);
     save_driver_state(st_, c);
     e_->save_state(c, "engine");

@@ -1,8 +1,11 @@
 # The reliability matrix (tests/reliability/matrix.h): bad input and faults through the built
 # silosense binary; each case a ctest test named Reliability/AREA.Case/NAME.
 silosense_test(reliability_matrix_test
-               SOURCES matrix.cpp cases_outputs.cpp
+               SOURCES matrix.cpp cases_outputs.cpp cases_checkpoint.cpp
                LIBS fmt::fmt LABEL unit)
 if(TARGET reliability_matrix_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(reliability_matrix_test silosense)
+  # cases_checkpoint.cpp edits the tool version a checkpoint names.
+  target_compile_definitions(reliability_matrix_test PRIVATE
+                             SILOSENSE_VERSION_TEXT="${PROJECT_VERSION}")
 endif()
