@@ -329,8 +329,9 @@ TEST(SimulateResume, KilledAtRandomMomentsAlwaysEndsBitForBit) {
   write_text(scenario, tiny_scenario());
   const auto whole = temp_path("whole.h5");
   const auto t0 = std::chrono::steady_clock::now();
-  const auto ref = run_silosense(
-      fmt::format("simulate {} -o {} -q --threads 1", quoted(scenario), quoted(whole)));
+  // Timed with the trials' checkpoint period, so the kill moments span a checkpointed run.
+  const auto ref = run_silosense(fmt::format(
+      "simulate {} -o {} -q --threads 1 --checkpoint-every 0.05", quoted(scenario), quoted(whole)));
   ASSERT_EQ(ref.code, 0) << ref.err;
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string previous = read_text(whole);  // stands for an older result at -o
@@ -353,8 +354,11 @@ TEST(SimulateResume, KilledAtRandomMomentsAlwaysEndsBitForBit) {
     std::vector<Trial> trials;
     for (int i = first; i < std::min(first + 2, kTrials); ++i) {
       Trial t{.index = i,
-              .dir = fs::path(temp_path(fmt::format("trial{:02d}/x", i))).parent_path().string()};
-      for (const auto& e : fs::directory_iterator(t.dir)) fs::remove_all(e.path());
+              .dir = fs::path(temp_path(fmt::format("trial{:02d}/x", i))).parent_path().string(),
+              .run = {},
+              .ckpt = {}};
+      fs::remove_all(t.dir);
+      fs::create_directories(t.dir);
       t.run = t.dir + "/run.h5";
       t.ckpt = t.run + ".ckpt";
       write_text(t.run, previous);
