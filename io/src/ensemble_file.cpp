@@ -55,7 +55,8 @@ EnsembleMember parse_member(const JsonNode& m, const std::vector<std::string>& a
   out.run = m.string_at("run");
   out.surface = m.string_at("surface");
   out.log = m.string_at("log");
-  out.wall_time_s = m.number_at("wall_time_s");
+  // Seconds a member ran; within a century, so that a damaged value is named, not summed.
+  out.wall_time_s = m.number_at("wall_time_s", 0.0, 3.2e9);
   out.error = m.string_at("error");
   return out;
 }

@@ -98,6 +98,11 @@ class GzLines {
         break;  // the last line has no newline
       }
       line_ += buf_;
+      if (line_.size() > kMaxDumpLineBytes + 1)  // + 1: its end of line
+        throw InputError(fmt::format(
+            "{}:{}: the line is longer than {} MiB; this is not a LAMMPS/LIGGGHTS text dump, or "
+            "it is damaged (a dump's lines are a few hundred bytes)",
+            path_, line_no_ + 1, kMaxDumpLineBytes >> 20));
       if (line_.back() == '\n') break;  // else the line is longer than buf_: keep reading
     }
     ++line_no_;
@@ -325,6 +330,12 @@ void scan_file(std::size_t file_index, const std::string& path, const DumpReadOp
         fail(in.line(), fmt::format("NUMBER OF ATOMS '{:.40}' is not a count", v));
         return;
       }
+      if (static_cast<std::uint64_t>(n) > kMaxDumpAtoms) {
+        fail(in.line(), fmt::format("NUMBER OF ATOMS {} is more than the {} silosense reads in a "
+                                    "frame; the dump is damaged, or import a smaller run",
+                                    n, kMaxDumpAtoms));
+        return;
+      }
       h.atoms = static_cast<std::size_t>(n);
       h.atoms_line = in.line();
     } else if (item.substr(0, 10) == "BOX BOUNDS") {
@@ -338,6 +349,14 @@ void scan_file(std::size_t file_index, const std::string& path, const DumpReadOp
         if (tok.size() != want || !parse_double(tok[0], lo) || !parse_double(tok[1], hi) ||
             (want == 3 && !parse_double(tok[2], tilt))) {
           fail(in.line(), fmt::format("BOX BOUNDS line '{:.60}' should hold {} numbers", v, want));
+          return;
+        }
+        const auto inside = [](double x) { return std::abs(x) <= kMaxDumpCoordinateM; };
+        if (!inside(lo) || !inside(hi) || !inside(tilt) || lo > hi) {
+          fail(in.line(),
+               fmt::format("BOX BOUNDS line '{:.60}': bounds must be finite numbers lo <= hi "
+                           "within {:g} m of the origin (units si); the dump is damaged",
+                           v, kMaxDumpCoordinateM));
           return;
         }
         h.box[2 * k] = lo;
@@ -533,6 +552,14 @@ DumpFrame LammpsDumpReader::read(std::size_t index) {
   auto triple = [&](const std::array<int, 3>& cols, Vec3& out) {
     for (std::size_t k = 0; k < 3; ++k) out[k] = number(cols[k]);
   };
+  // A coordinate (or radius) beyond kMaxDumpCoordinateM: a damaged value, or not SI units.
+  auto far = [&](double v, int col) {
+    if (std::abs(v) > kMaxDumpCoordinateM)
+      bad(
+          fmt::format("column '{}' is {:g}, more than {:g} m from the origin; the dump is damaged "
+                      "or not in SI units (LIGGGHTS 'units si')",
+                      f.columns[static_cast<std::size_t>(col)], v, kMaxDumpCoordinateM));
+  };
 
   for (std::size_t i = 0; i < n; ++i) {
     if (!in.next(line)) {
@@ -554,8 +581,10 @@ DumpFrame LammpsDumpReader::read(std::size_t index) {
     if (m.scaled)
       for (std::size_t k = 0; k < 3; ++k)
         d.position[i][k] = f.box[2 * k] + d.position[i][k] * (f.box[2 * k + 1] - f.box[2 * k]);
+    for (std::size_t k = 0; k < 3; ++k) far(d.position[i][k], m.position[k]);
     double r = number(m.radius);
     if (m.diameter) r *= 0.5;
+    far(r, m.radius);
     if (r <= 0.0)
       bad(fmt::format("{} {} is not positive", f.columns[static_cast<std::size_t>(m.radius)], r));
     d.radius[i] = r;

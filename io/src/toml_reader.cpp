@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -28,7 +29,195 @@ std::string Range::text() const {
   return "any finite number";
 }
 
+namespace {
+
+// A single pass over the text that bounds the depth of the tree toml++ would build: the header's
+// keys, the dotted key of each statement, and the arrays and inline tables around each value.
+// Strings and comments are skipped; syntax errors are left to toml++ (the scan only has to stay
+// in step with valid TOML, and to end on any text).
+class NestingScan {
+ public:
+  NestingScan(std::string_view text, const std::string& name) : t_(text), name_(name) {}
+
+  void run() {
+    while (i_ < t_.size()) {
+      if (state_ == State::kLineStart) {
+        line_start();
+      } else if (state_ == State::kKey) {
+        key();
+      } else {
+        value();
+      }
+    }
+  }
+
+ private:
+  enum class State { kLineStart, kKey, kValue };
+
+  char at(std::size_t k) const { return k < t_.size() ? t_[k] : '\0'; }
+  void advance() {
+    if (t_[i_] == '\n') ++line_;
+    ++i_;
+  }
+  void skip_comment() {
+    while (i_ < t_.size() && t_[i_] != '\n') ++i_;
+  }
+  // A string starting at i_ (quote " or '), triple-quoted or not; i_ ends after it.
+  void skip_string() {
+    const char q = t_[i_];
+    const bool triple = at(i_ + 1) == q && at(i_ + 2) == q;
+    i_ += triple ? 3 : 1;
+    while (i_ < t_.size()) {
+      const char c = t_[i_];
+      if (c == '\\' && q == '"') {
+        advance();
+        if (i_ < t_.size()) advance();
+        continue;
+      }
+      if (c == q && (!triple || (at(i_ + 1) == q && at(i_ + 2) == q))) {
+        i_ += triple ? 3 : 1;
+        // A triple-quoted string may end in up to two more quotes ("""a"""" is a"").
+        while (triple && at(i_) == q) ++i_;
+        return;
+      }
+      if (c == '\n' && !triple) return;  // unterminated: toml++ reports it
+      advance();
+    }
+  }
+  int open_depth() const {
+    int d = header_;
+    for (const int k : keys_) d += k + 1;
+    return d;
+  }
+  void check(int depth) {
+    if (depth <= kMaxTomlDepth) return;
+    throw InputError(fmt::format(
+        "{}:{}: tables, dotted keys and arrays nest more than {} levels deep here; silosense's "
+        "files nest a few levels: flatten the nesting (is this the right file?)",
+        name_, line_, kMaxTomlDepth));
+  }
+
+  void line_start() {
+    const char c = t_[i_];
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+      advance();
+    } else if (c == '#') {
+      skip_comment();
+    } else if (c == '[') {
+      header();
+    } else {
+      state_ = State::kKey;
+      key_ = 1;
+    }
+  }
+
+  // [a.b.c] or [[a.b.c]]: the tables every following statement sits in.
+  void header() {
+    const bool array = at(i_ + 1) == '[';
+    i_ += array ? 2 : 1;
+    int parts = 1;
+    while (i_ < t_.size() && t_[i_] != ']' && t_[i_] != '\n') {
+      if (t_[i_] == '"' || t_[i_] == '\'') {
+        skip_string();
+        continue;
+      }
+      if (t_[i_] == '.') check(++parts + (array ? 1 : 0));
+      ++i_;
+    }
+    header_ = parts + (array ? 1 : 0);
+    check(header_);
+    while (i_ < t_.size() && t_[i_] != '\n' && t_[i_] != '#') ++i_;
+  }
+
+  // The key of a statement, at the top level or inside an inline table, up to its '='.
+  void key() {
+    const char c = t_[i_];
+    if (c == '"' || c == '\'') {
+      skip_string();
+    } else if (c == '.') {
+      ++key_;
+      check(open_depth() + key_);
+      ++i_;
+    } else if (c == '=') {
+      state_ = State::kValue;
+      pending_ = key_;
+      check(open_depth() + key_);
+      ++i_;
+    } else if (c == '}' && !stack_.empty() && stack_.back() == '{') {
+      close();
+    } else if (c == '\n') {
+      // A key with no value (a syntax error) or a newline in an inline table.
+      if (stack_.empty()) state_ = State::kLineStart;
+      advance();
+    } else if (c == '#') {
+      skip_comment();
+    } else {
+      ++i_;
+    }
+  }
+
+  void close() {
+    stack_.pop_back();
+    keys_.pop_back();
+    ++i_;
+    state_ = State::kValue;
+  }
+
+  void value() {
+    const char c = t_[i_];
+    if (c == '"' || c == '\'') {
+      skip_string();
+    } else if (c == '[' || c == '{') {
+      stack_.push_back(c);
+      keys_.push_back(pending_);
+      pending_ = 0;
+      check(open_depth());
+      ++i_;
+      if (c == '{') {
+        state_ = State::kKey;
+        key_ = 1;
+      }
+    } else if ((c == ']' || c == '}') && !stack_.empty()) {
+      close();
+    } else if (c == ',' && !stack_.empty() && stack_.back() == '{') {
+      state_ = State::kKey;
+      key_ = 1;
+      ++i_;
+    } else if (c == '#') {
+      skip_comment();
+    } else if (c == '\n') {
+      if (stack_.empty()) state_ = State::kLineStart;
+      advance();
+    } else {
+      ++i_;
+    }
+  }
+
+  std::string_view t_;
+  const std::string& name_;
+  std::size_t i_ = 0;
+  std::size_t line_ = 1;
+  State state_ = State::kLineStart;
+  int header_ = 0;           // levels of the current [header]
+  int key_ = 0;              // parts of the key being read
+  int pending_ = 0;          // parts of the key whose value comes next
+  std::vector<char> stack_;  // open '[' and '{' of the current value
+  std::vector<int> keys_;    // parts of the key each open container is the value of
+};
+
+}  // namespace
+
+void check_toml_nesting(std::string_view text, const std::string& name) {
+  NestingScan(text, name).run();
+}
+
 TomlDocument parse_toml_text(std::string text, const std::string& name) {
+  if (text.size() > kMaxTomlBytes)
+    throw InputError(fmt::format(
+        "{}: {} bytes, more than the {} MiB silosense reads from a TOML file; its files are a few "
+        "kB (a particle list a few MiB): is it the right file?",
+        name, text.size(), kMaxTomlBytes >> 20));
+  check_toml_nesting(text, name);
   TomlDocument doc{name, std::move(text), {}};
   try {
     doc.root = toml::parse(doc.text, name);
@@ -41,6 +230,13 @@ TomlDocument parse_toml_text(std::string text, const std::string& name) {
 }
 
 TomlDocument parse_toml_file(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxTomlBytes)
+    throw InputError(fmt::format(
+        "{}: {} bytes, more than the {} MiB silosense reads from a TOML file; its files are a few "
+        "kB (a particle list a few MiB): is it the right file?",
+        path, size, kMaxTomlBytes >> 20));
   std::ifstream is(path);
   if (!is) throw InputError(fmt::format("{}: cannot open the scenario file; check the path", path));
   std::stringstream ss;

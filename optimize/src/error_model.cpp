@@ -281,7 +281,7 @@ std::vector<ErrorModel> parse_error_models(const std::string& text, const std::s
         fmt::format("is not \"{}\"; give the .errors.json that `silosense "
                     "optimize -o` wrote beside the layouts file",
                     kErrorModelFormat));
-  const int version = static_cast<int>(root.number_at("version"));
+  const int version = static_cast<int>(root.integer_at("version", 0, 1000000));
   if (version != kErrorModelFormatVersion)
     root.at("version").fail(
         fmt::format("{} is not supported (this build reads version {}); "
@@ -294,8 +294,8 @@ std::vector<ErrorModel> parse_error_models(const std::string& text, const std::s
     ErrorModel e;
     e.layout = m.string_at("layout");
     e.estimator = m.string_at("estimator");
-    e.capacity_m3 = m.number_at("capacity_m3");
-    e.optimism_factor = m.number_at("optimism_factor");
+    e.capacity_m3 = m.number_at("capacity_m3", 0.0, 1e12);
+    e.optimism_factor = m.number_at("optimism_factor", 1.0, 1e6);
     if (!(e.capacity_m3 > 0.0) || !std::isfinite(e.capacity_m3))
       m.at("capacity_m3").fail("must be a positive number");
     if (!(e.optimism_factor >= 1.0) || !std::isfinite(e.optimism_factor))
@@ -316,13 +316,13 @@ std::vector<ErrorModel> parse_error_models(const std::string& text, const std::s
         sm.mask |= 1u << (index - 1);
       }
       if (sm.mask == 0) sensors.fail("names no sensor");
-      sm.estimate.offset_m3 = s.number_at("offset_m3");
+      sm.estimate.offset_m3 = s.number_at("offset_m3", -1e12, 1e12);
       const io::JsonNode w = s.at("weights_m2", "an array");
       if (w.size() != static_cast<std::size_t>(std::popcount(sm.mask)))
         w.fail(fmt::format("has {} weights for {} sensors", w.size(), std::popcount(sm.mask)));
       sm.estimate.weights_m2.resize(static_cast<Eigen::Index>(w.size()));
       for (std::size_t c = 0; c < w.size(); ++c)
-        sm.estimate.weights_m2(Eigen::Index(c)) = w.at(c).number();
+        sm.estimate.weights_m2(Eigen::Index(c)) = w.at(c).number(-1e12, 1e12);
       const io::JsonNode mem = s.at("member", "an array"), fill = s.at("fill_fraction", "an array"),
                          st = s.at("state", "an array"), res = s.at("residual", "an array");
       const std::size_t count = res.size();
@@ -355,9 +355,7 @@ std::vector<ErrorModel> read_error_models(const std::string& path) {
         fmt::format("{}: cannot open the error models file; `silosense optimize "
                     "-o LAYOUTS.json` writes it beside the layouts file",
                     path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_error_models(text.str(), path);
+  return parse_error_models(io::read_json_text(path, "the error models file"), path);
 }
 
 }  // namespace silosense::optimize

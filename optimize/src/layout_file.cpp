@@ -12,6 +12,13 @@
 namespace silosense::optimize {
 namespace {
 
+// Bounds on what a layout file may hold, so that a damaged or hand-edited value is refused by key
+// rather than cast: lengths within 1 km (ten times the largest silos), angles within a turn each
+// way, counts within 10^9.
+constexpr double kMaxLengthM = 1000.0;
+constexpr double kMaxAngleDeg = 360.0;
+constexpr std::int64_t kMaxCount = 1'000'000'000;
+
 constexpr double kDeg = 180.0 / std::numbers::pi;
 using Json = nlohmann::ordered_json;
 
@@ -27,7 +34,7 @@ ErrorStats stats_from(const io::JsonNode& n) {
     return v.json().is_null() ? NAN : v.number();
   };
   ErrorStats s;
-  s.count = static_cast<std::size_t>(n.number_at("count"));
+  s.count = static_cast<std::size_t>(n.integer_at("count", 0, kMaxCount));
   s.mean_abs = num("mean_abs");
   s.rms = num("rms");
   s.max_abs = num("max_abs");
@@ -215,22 +222,23 @@ RunSettings run_settings_from_json(const io::JsonNode& n) {
   s.estimator = n.string_at("estimator");
   s.objective = n.string_at("objective");
   s.scale = n.string_at("scale");
-  s.silo_height_m = n.number_at("silo_height_m");
+  s.silo_height_m = n.number_at("silo_height_m", 0.0, kMaxLengthM);
   s.sensor = n.string_at("sensor");
-  s.footprint_radius_m = n.number_at("footprint_radius_m");
-  s.beam_half_angle_deg = n.number_at("beam_half_angle_deg");
-  s.mount_height_m = n.number_at("mount_height_m");
-  s.noise_sigma_m = n.number_at("noise_sigma_m");
-  s.noise_bias_m = n.number_at("noise_bias_m");
-  s.seed = static_cast<std::uint64_t>(n.number_at("seed"));
+  s.footprint_radius_m = n.number_at("footprint_radius_m", 0.0, kMaxLengthM);
+  s.beam_half_angle_deg = n.number_at("beam_half_angle_deg", 0.0, 90.0);
+  s.mount_height_m = n.number_at("mount_height_m", 0.0, kMaxLengthM);
+  s.noise_sigma_m = n.number_at("noise_sigma_m", 0.0, kMaxLengthM);
+  s.noise_bias_m = n.number_at("noise_bias_m", -kMaxLengthM, kMaxLengthM);
+  // A seed is any 64-bit unsigned integer; 2^64 itself is the first double past them.
+  s.seed = static_cast<std::uint64_t>(n.number_at("seed", 0.0, 18446744073709549568.0));
   const io::JsonNode angles = n.at("gate_angles_deg", "an array of numbers");
   for (std::size_t i = 0; i < angles.size(); ++i)
-    s.gate_angles_deg.push_back(angles.at(i).number());
-  s.gate_angle_count = static_cast<int>(n.number_at("gate_angle_count"));
-  s.frame_stride = static_cast<std::size_t>(n.number_at("frame_stride"));
-  s.repose_angle_deg = n.number_at("repose_angle_deg");
-  s.ridge_lambda = n.number_at("ridge_lambda");
-  s.pod_modes = static_cast<int>(n.number_at("pod_modes"));
+    s.gate_angles_deg.push_back(angles.at(i).number(-kMaxAngleDeg, kMaxAngleDeg));
+  s.gate_angle_count = static_cast<int>(n.integer_at("gate_angle_count", 0, kMaxCount));
+  s.frame_stride = static_cast<std::size_t>(n.integer_at("frame_stride", 1, kMaxCount));
+  s.repose_angle_deg = n.number_at("repose_angle_deg", 0.0, 90.0);
+  s.ridge_lambda = n.number_at("ridge_lambda", 0.0, 1e300);
+  s.pod_modes = static_cast<int>(n.integer_at("pod_modes", 1, kMaxCount));
   s.tin_wall = n.string_at("tin_wall");
   s.clearance = n.string_at("clearance");
   s.spacing = n.string_at("spacing");
@@ -309,11 +317,12 @@ LayoutDocument parse_layout_document(const std::string& text, const std::string&
     h.frame = root.string_at("frame");
     if (h.frame != "gate" && h.frame != "absolute")
       root.at("frame").fail(fmt::format("is \"{}\"; expected \"gate\" or \"absolute\"", h.frame));
-    h.install_gate_theta_deg = root.number_at("install_gate_theta_deg");
+    h.install_gate_theta_deg =
+        root.number_at("install_gate_theta_deg", -kMaxAngleDeg, kMaxAngleDeg);
     h.estimator = root.string_at("estimator");
     h.objective = root.string_at("objective");
     h.scale = root.string_at("scale");
-    h.capacity_height_m = root.number_at("capacity_height_m");
+    h.capacity_height_m = root.number_at("capacity_height_m", 0.0, kMaxLengthM);
     auto names = [&](const char* key) {
       std::vector<std::string> out;
       const io::JsonNode a = root.at(key, "an array of strings");
@@ -330,23 +339,24 @@ LayoutDocument parse_layout_document(const std::string& text, const std::string&
       for (std::size_t i = 0; i < a.size(); ++i) vs.push_back(a.at(i).string());
       h.axes.emplace_back(axis, std::move(vs));
     }
-    h.silo_diameter_m = root.number_at("silo_diameter_m");
+    h.silo_diameter_m = root.number_at("silo_diameter_m", 0.0, 2 * kMaxLengthM);
     const io::JsonNode c = root.at("constraints", "an object");
-    h.constraints.wall_clearance_m = c.number_at("wall_clearance_m");
-    h.constraints.min_spacing_m = c.number_at("min_spacing_m");
+    h.constraints.wall_clearance_m = c.number_at("wall_clearance_m", 0.0, kMaxLengthM);
+    h.constraints.min_spacing_m = c.number_at("min_spacing_m", 0.0, 2 * kMaxLengthM);
     const io::JsonNode zones = c.at("forbidden", "an array");
     for (std::size_t i = 0; i < zones.size(); ++i) {
       const io::JsonNode z = zones.at(i);
-      h.constraints.forbidden.push_back(
-          {z.number_at("x_m"), z.number_at("y_m"), z.number_at("radius_m")});
+      h.constraints.forbidden.push_back({z.number_at("x_m", -kMaxLengthM, kMaxLengthM),
+                                         z.number_at("y_m", -kMaxLengthM, kMaxLengthM),
+                                         z.number_at("radius_m", 0.0, 2 * kMaxLengthM)});
     }
     const io::JsonNode v = root.at("validation", "an object");
     const io::JsonNode schemes = v.at("schemes", "an array of strings");
     for (std::size_t i = 0; i < schemes.size(); ++i)
       h.validation_schemes.push_back(schemes.at(i).string());
-    h.validation_folds = static_cast<std::size_t>(v.number_at("folds"));
-    h.bootstrap_draws = static_cast<int>(v.number_at("bootstrap_draws"));
-    h.chosen_sensors = static_cast<int>(v.number_at("chosen_sensors"));
+    h.validation_folds = static_cast<std::size_t>(v.integer_at("folds", 0, kMaxCount));
+    h.bootstrap_draws = static_cast<int>(v.integer_at("bootstrap_draws", 0, kMaxCount));
+    h.chosen_sensors = static_cast<int>(v.integer_at("chosen_sensors", 0, kMaxCount));
     if (const auto st = root.find("settings")) h.settings = run_settings_from_json(*st);
   }
   const io::JsonNode list = root.at("layouts", "a non-empty array");
@@ -358,7 +368,7 @@ LayoutDocument parse_layout_document(const std::string& text, const std::string&
     item.expect_object();
     const std::string at = fmt::format("{}: layouts[{}]", where, i);
     Layout l;
-    l.silo_radius_m = item.number_at("silo_radius_m");
+    l.silo_radius_m = item.number_at("silo_radius_m", 0.0, kMaxLengthM);
     if (const auto n = item.find("name")) l.name = n->string();
     if (const auto m = item.find("sensor_model")) l.sensor_model = m->string();
     const io::JsonNode sensors = item.at("sensors", "an array");
@@ -366,9 +376,11 @@ LayoutDocument parse_layout_document(const std::string& text, const std::string&
       const io::JsonNode p = sensors.at(s);
       // Polar keys win; x_m, y_m alone are accepted for hand-written layouts.
       if (p.contains("r_m")) {
-        l.sensors.push_back({p.number_at("r_m"), p.number_at("theta_deg") / kDeg});
+        l.sensors.push_back({p.number_at("r_m", 0.0, kMaxLengthM),
+                             p.number_at("theta_deg", -kMaxAngleDeg, kMaxAngleDeg) / kDeg});
       } else {
-        l.sensors.push_back(SensorPosition::from_xy(p.number_at("x_m"), p.number_at("y_m")));
+        l.sensors.push_back(SensorPosition::from_xy(p.number_at("x_m", -kMaxLengthM, kMaxLengthM),
+                                                    p.number_at("y_m", -kMaxLengthM, kMaxLengthM)));
       }
     }
     problems.append(l.check(at));
@@ -376,7 +388,8 @@ LayoutDocument parse_layout_document(const std::string& text, const std::string&
     rep.layout = l;
     if (const auto f = item.find("feasible")) rep.feasible = f->boolean();
     if (const auto f = item.find("violation_m")) rep.violation_m = f->number();
-    if (const auto f = item.find("evaluations")) rep.evaluations = static_cast<int>(f->number());
+    if (const auto f = item.find("evaluations"))
+      rep.evaluations = static_cast<int>(f->integer(0, kMaxCount));
     if (const auto f = item.find("wall_time_s")) rep.wall_time_s = f->number();
     if (const auto f = item.find("termination")) rep.termination = f->string();
     if (const auto f = item.find("train")) rep.train = evaluation_from(*f);
@@ -414,19 +427,11 @@ LayoutDocument parse_layout_document(const std::string& text, const std::string&
 }
 
 LayoutDocument read_layout_document(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(fmt::format("{}: cannot open the layout file", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_layout_document(buffer.str(), path);
+  return parse_layout_document(io::read_json_text(path, "the layout file"), path);
 }
 
 std::vector<Layout> read_layout_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(fmt::format("{}: cannot open the layout file", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_layouts_json(buffer.str(), path);
+  return parse_layouts_json(io::read_json_text(path, "the layout file"), path);
 }
 
 }  // namespace silosense::optimize

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
@@ -81,6 +82,31 @@ TEST(JsonReader, TextIsValidJsonForAnyString) {
             "b");  // U+FFFD
   EXPECT_TRUE(back["nan"].is_null());
   EXPECT_EQ(back["q"], "\"\\\n");
+}
+
+TEST(JsonReader, NumbersAreFiniteAndInRange) {
+  EXPECT_THAT(error_of([] { parse_json("{\n\"big\": 1e999}", "v.json"); }),
+              HasSubstr("v.json: not valid JSON: number overflow parsing '1e999' at line 2; give "
+                        "a finite"));
+  nlohmann::json doc = parse_json(R"({"x": 2.5, "n": 12, "f": 12.0, "neg": -3})", "v.json");
+  doc["big"] = std::numeric_limits<double>::infinity();  // only a program can put it there
+  const JsonNode root(doc, "v.json");
+  EXPECT_THAT(error_of([&] { root.number_at("big"); }),
+              HasSubstr("v.json: /big: inf is not a finite number"));
+  EXPECT_EQ(root.number_at("x", 0.0, 3.0), 2.5);
+  EXPECT_THAT(error_of([&] { root.number_at("x", 0.0, 1.0); }),
+              HasSubstr("v.json: /x: is 2.5; expected a number in [0, 1]"));
+  EXPECT_EQ(root.integer_at("n", 0, 100), 12);
+  EXPECT_EQ(root.integer_at("f", 0, 100), 12);
+  EXPECT_THAT(error_of([&] { root.integer_at("x", 0, 100); }),
+              HasSubstr("/x: is 2.5; expected an integer in [0, 100]"));
+  EXPECT_THAT(error_of([&] { root.integer_at("neg", 0, 100); }),
+              HasSubstr("/neg: is -3; expected an integer in [0, 100]"));
+}
+
+TEST(JsonReader, OversizeTextIsRefusedBeforeParsing) {
+  EXPECT_THAT(error_of([] { parse_json(std::string(kMaxJsonBytes + 1, ' '), "big.json"); }),
+              HasSubstr("big.json: 268435457 bytes, more than the 256 MiB"));
 }
 
 }  // namespace

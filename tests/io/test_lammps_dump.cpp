@@ -443,3 +443,39 @@ TEST(LammpsDumpImport, EmptyLastFrameOfADischarge) {
   EXPECT_NEAR(reader.frames()[1].discharged_mass_kg, all, 1e-15);
   EXPECT_DOUBLE_EQ(reader.history()[1].mass_inside_kg, 0.0);
 }
+
+// A damaged header or value is refused where it is, before anything is allocated for the frame.
+TEST(LammpsDump, HugeCountsBoxesAndValuesAreRefusedWithTheLine) {
+  const auto path = temp_path("bounds.dump");
+  auto error_with = [&](const std::string& text) {
+    write_file(path, text);
+    return input_error([&] {
+      io::LammpsDumpReader reader({path});
+      for (std::size_t i = 0; i < reader.frame_count(); ++i) reader.read(i);
+    });
+  };
+  const std::string good = frame_text(0, kStandard, particles(2));
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  EXPECT_THAT(error_with(with("ATOMS\n2\n", "ATOMS\n1000000000000\n")),
+              HasSubstr("bounds.dump:4: NUMBER OF ATOMS 1000000000000 is more than the 50000000"));
+  EXPECT_THAT(error_with(with("-1 3\n", "nan 3\n")),
+              HasSubstr("bounds.dump:6: BOX BOUNDS line 'nan 3': bounds must be finite"));
+  EXPECT_THAT(error_with(with("-2 2\n", "-2 inf\n")), HasSubstr("bounds.dump:7: BOX BOUNDS"));
+  EXPECT_THAT(error_with(with("0 4\n", "4 0\n")), HasSubstr("lo <= hi"));
+  EXPECT_THAT(error_with(with("0 4\n", "0 1e7\n")), HasSubstr("within 1e+06 m"));
+  // Atom values far beyond any silo: damaged, or not SI units.
+  const std::string first_x = fmt::format(" {:.17g} ", particles(2)[0].x[0]);
+  std::string far = good;
+  const auto atoms = far.find("ITEM: ATOMS");
+  far.replace(far.find(first_x, atoms), first_x.size(), " 2e6 ");
+  EXPECT_THAT(error_with(far), HasSubstr("column 'x' is 2e+06, more than 1e+06 m"));
+  EXPECT_THAT(error_with("ITEM: TIMESTEP\n" + std::string((std::size_t{16} << 20) + 2, '1')),
+              HasSubstr("bounds.dump:2: the line is longer than 16 MiB"));
+  // At the bounds the frame reads.
+  write_file(path, with("0 4\n", "-1e6 1e6\n"));
+  EXPECT_EQ(io::LammpsDumpReader({path}).read(0).size(), 2u);
+}

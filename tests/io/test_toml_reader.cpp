@@ -153,3 +153,56 @@ TEST(TomlReader, ClosestWordRejectsUnrelatedWords) {
   EXPECT_FALSE(io::closest_word("zzzzzz", {"radius", "density"}).has_value());
   EXPECT_EQ(io::edit_distance("kitten", "sitting"), 3u);
 }
+
+namespace {
+std::string toml_error(const std::string& text) {
+  try {
+    io::parse_toml_text(text, "deep.toml");
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+}  // namespace
+
+// toml++ builds and frees its tree recursively: 60,000 levels overflowed the stack. The
+// pre-scan refuses any nesting past kMaxTomlDepth, with the line, before toml++ sees the text.
+TEST(TomlReader, NestingIsBoundedBeforeParsing) {
+  const int limit = io::kMaxTomlDepth;
+  const std::string nest = "nest more than 256 levels deep";
+  EXPECT_THAT(toml_error("[" + repeat("a.", 59999) + "a]\n"), HasSubstr("deep.toml:1: tables"));
+  EXPECT_THAT(toml_error("x = 1\n" + repeat("a.", 59999) + "a = 1\n"), HasSubstr("deep.toml:2:"));
+  EXPECT_THAT(toml_error("a = " + repeat("[", 60000) + repeat("]", 60000)), HasSubstr(nest));
+  EXPECT_THAT(toml_error("a = " + repeat("{b = ", 30000) + "1" + repeat("}", 30000)),
+              HasSubstr(nest));
+  // A header's tables and the statement's key add up.
+  EXPECT_THAT(toml_error("[" + repeat("a.", 199) + "a]\n" + repeat("b.", 56) + "b = 1\n"),
+              HasSubstr("deep.toml:2:"));
+  // At the limit the text parses; one more level is refused.
+  EXPECT_EQ(toml_error("[" + repeat("a.", limit - 1) + "a]\n"), "(no error)");
+  EXPECT_THAT(toml_error("[" + repeat("a.", limit) + "a]\n"), HasSubstr(nest));
+  EXPECT_EQ(toml_error(repeat("a.", limit - 1) + "a = 1\n"), "(no error)");
+  EXPECT_THAT(toml_error(repeat("a.", limit) + "a = 1\n"), HasSubstr(nest));
+  EXPECT_EQ(toml_error("a = " + repeat("[", limit - 1) + repeat("]", limit - 1)), "(no error)");
+  EXPECT_THAT(toml_error("a = " + repeat("[", limit) + repeat("]", limit)), HasSubstr(nest));
+  // Closed containers and separate statements do not add up.
+  EXPECT_EQ(toml_error(repeat("a" + std::to_string(0) + "x = [[1], {b = 2}]\n", 1) +
+                       repeat("[t]\nk = [[[1]]]\n", 1) + "v = [" + repeat("[1], ", 1000) + "]\n"),
+            "(no error)");
+  // Brackets and dots in strings and comments are text.
+  EXPECT_EQ(toml_error("# " + repeat("[{.", 5000) + "\ns = \"" + repeat("[.{", 5000) +
+                       "\"\nm = '''\n" + repeat("[[\"", 5000) +
+                       "'''\nq = \"\\\"[[\"\n"
+                       "\"a.b.c\" = 1\n"),
+            "(no error)");
+}
+
+TEST(TomlReader, OversizeTextIsRefusedBeforeParsing) {
+  EXPECT_THAT(toml_error(std::string(io::kMaxTomlBytes + 1, '#')),
+              HasSubstr("more than the 16 MiB"));
+}

@@ -4,6 +4,7 @@
 // its JSON pointer (RFC 6901, e.g. /layouts/0/sensors/1/theta_deg) and what was expected. All
 // throw InputError (exit code 2).
 #include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -14,9 +15,17 @@ namespace silosense::io {
 // Deeper nesting than this is refused before it is built: our files nest a few levels, and a
 // hostile file must not exhaust the stack of whoever walks the tree.
 inline constexpr int kMaxJsonDepth = 256;
+// Larger documents are refused before they are parsed: the tree takes several times the text's
+// size, and our largest (layouts.json with every snapshot's error, --per-snapshot, of a large
+// ensemble) stay well below this.
+inline constexpr std::size_t kMaxJsonBytes = std::size_t{256} << 20;
 
-// Parses `text`, read from `where` (a file name, for messages).
+// Parses `text`, read from `where` (a file name, for messages); text longer than kMaxJsonBytes or
+// nested deeper than kMaxJsonDepth is an InputError.
 nlohmann::json parse_json(const std::string& text, const std::string& where);
+// The text of the file at `path`, refused (InputError) when it cannot be opened or is larger than
+// kMaxJsonBytes; `what` names it in the messages ("the layouts file").
+std::string read_json_text(const std::string& path, const std::string& what);
 // Reads and parses the file at `path`; `what` names it in the open error ("the layouts file").
 nlohmann::json read_json_file(const std::string& path, const std::string& what);
 
@@ -43,6 +52,12 @@ class JsonNode {
   // (`expected`, e.g. "a number", completes that message).
   JsonNode at(const std::string& key, std::string_view expected = {}) const;
   double number_at(const std::string& key) const { return at(key, "a number").number(); }
+  double number_at(const std::string& key, double min, double max) const {
+    return at(key, "a number").number(min, max);
+  }
+  std::int64_t integer_at(const std::string& key, std::int64_t min, std::int64_t max) const {
+    return at(key, "an integer").integer(min, max);
+  }
   std::string string_at(const std::string& key) const { return at(key, "a string").string(); }
   // Member `key` when present (this must be an object).
   std::optional<JsonNode> find(const std::string& key) const;
@@ -52,7 +67,12 @@ class JsonNode {
   // Elements of this array (throws when it is not one).
   std::size_t size() const;
 
+  // A finite number (a JSON number too large for a double, such as 1e999, is refused).
   double number() const;
+  // A finite number in [min, max]; the error names the range.
+  double number(double min, double max) const;
+  // A whole number in [min, max] (12 or 12.0); the error names the range.
+  std::int64_t integer(std::int64_t min, std::int64_t max) const;
   std::string string() const;
   bool boolean() const;
   // Throws unless this is an object / an array.

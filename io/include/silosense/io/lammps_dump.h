@@ -15,6 +15,15 @@
 
 namespace silosense::io {
 
+// What a dump may hold, checked as it is read so that a damaged file is refused, naming its file
+// and line, before anything is allocated for it. 50 million grains (some 5 GB a frame) is past
+// the largest LIGGGHTS silo runs; coordinates and box bounds stay within 1000 km of the origin
+// (SI units; a dump in mm of a 100 m silo is still inside), and a line within 16 MiB (an atom
+// line with some 100,000 columns).
+inline constexpr std::size_t kMaxDumpAtoms = 50'000'000;
+inline constexpr double kMaxDumpCoordinateM = 1e6;
+inline constexpr std::size_t kMaxDumpLineBytes = std::size_t{16} << 20;
+
 // Where one timestep sits in a dump; found by LammpsDumpReader's first pass over the files.
 struct DumpFrameInfo {
   std::size_t file_index = 0;  // into LammpsDumpReader::paths()

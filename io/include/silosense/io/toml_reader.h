@@ -41,7 +41,20 @@ struct TomlDocument {
   toml::table root;
 };
 
-// Parses a file; a syntax error becomes InputError "FILE:LINE:COL: <what> ".
+// Limits on what a TOML file may be, checked before toml++ sees the text. toml++ builds and frees
+// its tree recursively, so a header or dotted key some 60,000 levels deep overflows the stack
+// (30,000 still parses); ours nest a few levels, so 256 leaves ample room. A scenario with an
+// explicit particle list is a few MiB; past 16 MiB the tree alone would take gigabytes.
+inline constexpr int kMaxTomlDepth = 256;
+inline constexpr std::size_t kMaxTomlBytes = std::size_t{16} << 20;
+
+// Throws InputError "NAME:LINE: ... nest N levels deep" when headers, dotted keys, inline tables
+// and arrays together nest deeper than kMaxTomlDepth anywhere in `text` (an upper bound: a
+// container and the key that names it each count as a level).
+void check_toml_nesting(std::string_view text, const std::string& name);
+
+// Parses a file; a syntax error becomes InputError "FILE:LINE:COL: <what> ". A file larger than
+// kMaxTomlBytes or nested deeper than kMaxTomlDepth is refused before it is parsed.
 TomlDocument parse_toml_file(const std::string& path);
 // Parses text held in memory (embedded presets, tests); `name` stands for the file in messages.
 TomlDocument parse_toml_text(std::string text, const std::string& name);
