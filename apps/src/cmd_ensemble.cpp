@@ -8,6 +8,7 @@
 
 #include "command.h"
 #include "embedded_scenarios.h"
+#include "run_settings_options.h"
 #include "silosense/ensemble/expand.h"
 #include "silosense/ensemble/runner.h"
 #include "silosense/io/errors.h"
@@ -110,14 +111,14 @@ void add_ensemble_command(CLI::App& app, CommandAction& action) {
   run->add_option("-j,--jobs", run_args->jobs,
                   "members run at once (default: the number of cores; each member simulates "
                   "on one thread, so its result does not depend on this)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, kMaxThreads));
   run->add_option("--checkpoint-every", run_args->checkpoint_every_s,
                   "wall-clock seconds between a member's checkpoints (default: the ensemble "
                   "file's run.checkpoint_every_s, 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(kWallClockRule));
   run->add_option("--progress-every", run_args->progress_every_s,
                   "wall-clock seconds between the 'N/M done, ETA' lines")
-      ->check(CLI::PositiveNumber)
+      ->check(number_in(kWallClockRule))
       ->capture_default_str();
   run->add_flag("--dry-run", run_args->dry_run, "expand only, as `ensemble expand`");
   run->callback([&action, run_args] { action = [run_args] { return run_run(*run_args); }; });

@@ -197,10 +197,12 @@ void add_evaluate_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--train", args->train,
                   "Fit learned estimators on these runs (the others are held out)");
   cmd->add_option(
-      "--layout", args->layouts,
-      "layouts.json, 1/6D, 1/6D-across, 1/6D-away, 1/6D-pair, 1/6D-pair-across, center, "
-      "thesis-3, thesis-18 or random:N (repeatable)");
+         "--layout", args->layouts,
+         "layouts.json, 1/6D, 1/6D-across, 1/6D-away, 1/6D-pair, 1/6D-pair-across, center, "
+         "thesis-3, thesis-18 or random:N (repeatable)")
+      ->check(random_layout_limit());
   cmd->add_option("--sensors", args->sensors, "Sensor count (or range) of random:N layouts")
+      ->check(sensor_count_limit())
       ->capture_default_str();
   add_run_settings_options(
       *cmd, args->run,

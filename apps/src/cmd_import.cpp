@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/lammps_dump.h"
 #include "silosense/io/snapshot_file.h"
@@ -181,18 +182,23 @@ void add_import_command(CLI::App& app, CommandAction& action) {
       ->required();
   args->diameter_opt = cmd->add_option("--silo-diameter", args->silo_diameter_m,
                                        "Silo inner diameter in m (with --silo-height: writes "
-                                       "/silo)");
-  args->height_opt = cmd->add_option("--silo-height", args->silo_height_m, "Silo wall height in m");
+                                       "/silo)")
+                           ->check(number_in(length_rule(true)));
+  args->height_opt = cmd->add_option("--silo-height", args->silo_height_m, "Silo wall height in m")
+                         ->check(number_in(length_rule(true)));
   args->axis_opt = cmd->add_option("--silo-axis", args->silo_axis,
                                    "X,Y of the silo axis in the dump's frame (m); positions are "
                                    "shifted so that the axis is at x = y = 0");
   args->floor_opt = cmd->add_option("--floor-z", args->floor_z_m,
                                     "z of the silo floor in the dump's frame (m); positions are "
-                                    "shifted so that the floor is at z = 0");
-  args->timestep_opt = cmd->add_option(
-      "--timestep-s", args->timestep_s,
-      "Time step of the dumped run in s: frame time = timestep x this (default 1; when not "
-      "given, a dump's ITEM: TIME is used where present)");
+                                    "shifted so that the floor is at z = 0")
+                        ->check(number_in(kDumpCoordinateRule));
+  args->timestep_opt =
+      cmd->add_option(
+             "--timestep-s", args->timestep_s,
+             "Time step of the dumped run in s: frame time = timestep x this (default 1; when not "
+             "given, a dump's ITEM: TIME is used where present)")
+          ->check(number_in({0.0, 1e3, true, "s", "a DEM time step"}));
   cmd->add_option("--name", args->name, "Scenario name stored in the file (default: -o's stem)");
   cmd->add_flag("--allow-truncated", args->allow_truncated,
                 "Drop a frame cut off at the end of a dump (a killed run) instead of failing");

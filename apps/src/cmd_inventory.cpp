@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "silosense/inventory/inventory.h"
 #include "silosense/io/atomic_file.h"
 #include "silosense/report/inventory_figure.h"
@@ -111,9 +112,11 @@ void add_inventory_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--json", args->json, "Write the inventory JSON (rows, events, settings) here");
   cmd->add_option("--plot", args->plot, "Draw mass against time with its band (PNG, gnuplot)");
   cmd->add_option("--band", args->options.band, "Central probability of the band")
+      ->check(number_in({0.0, 1.0, true, "", "a probability, e.g. 0.9"}))
       ->capture_default_str();
   cmd->add_option("--rest-rate", args->rest_rate_percent_per_hour,
                   "At rest below this change, per cent of capacity per hour")
+      ->check(number_in({0.0, 10000.0, false, "%/h", "of capacity per hour"}))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing");
   cmd->callback([&action, args] { action = [args] { return run_inventory(*args); }; });

@@ -163,10 +163,12 @@ void add_optimize_command(CLI::App& app, CommandAction& action) {
                   "gate; absolute: as simulated")
       ->capture_default_str();
   cmd->add_option("--jobs", args->study.jobs, "Searches at once (0: the machine's cores)")
+      ->check(integer_in(0, kMaxThreads))
       ->capture_default_str();
   cmd->add_option("--bootstrap", args->study.bootstrap_draws,
                   "Bootstrap resamples of the members for the 90 % intervals")
-      ->check(CLI::Range(0, 1000000))
+      ->check(integer_in(0, kMaxBootstrapDraws,
+                         "each draw re-scores every layout; 1000 already settles a 90 % interval"))
       ->capture_default_str();
   add_run_settings_options(*cmd, args->run,
                            {.mount = true,

@@ -140,14 +140,18 @@ void add_readings_command(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_option("--unit", o.unit, "Its unit: m, cm, mm, ft, in")->capture_default_str();
   cmd->add_option("--noise", args->noise_m,
-                  "1-sigma noise of every sensor [m] (default: the silo file's per sensor)");
-  cmd->add_option("--resolution", o.resolution_m, "Device quantum [m]")->capture_default_str();
+                  "1-sigma noise of every sensor [m] (default: the silo file's per sensor)")
+      ->check(number_in(length_rule()));
+  cmd->add_option("--resolution", o.resolution_m, "Device quantum [m]")
+      ->check(number_in(length_rule()))
+      ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of noise and faults")
       ->check(non_negative_integer())
       ->capture_default_str();
   cmd->add_option("--start", args->start, "Plant time of the first frame (ISO 8601)")
       ->capture_default_str();
   cmd->add_option("--time-scale", o.time_scale, "Plant seconds per DEM second")
+      ->check(number_in({0.0, 1e9, true, "", "plant seconds per DEM second"}))
       ->capture_default_str();
   cmd->add_option("--die", args->die,
                   "NAME@FRACTION: the sensor writes no row after that fraction of the frames");
@@ -156,8 +160,10 @@ void add_readings_command(CLI::App& app, CommandAction& action) {
                   "LENGTH frames or to the end");
   cmd->add_option("--spikes", o.spikes,
                   "Single-reading spikes on random readings, half roof reflections, half dust")
+      ->check(integer_in(0, 1000000))
       ->capture_default_str();
   cmd->add_option("--drop-rows", o.drop_rows, "Fraction of rows removed at random")
+      ->check(number_in({0.0, 1.0, false, "", "a fraction"}))
       ->capture_default_str();
   cmd->callback([&action, args] { action = [args] { return run_readings(*args); }; });
 }

@@ -66,13 +66,19 @@ void add_report_command(CLI::App& app, CommandAction& action) {
       *cmd, o.settings,
       {.scale = false, .gate_angles = false, .seed_help = "Seed of noise and random layouts"});
   cmd->add_option("--random-draws", o.random_draws, "Random layouts per sensor count")
+      ->check(integer_in(0, 100000, "each draw is scored on every snapshot"))
       ->capture_default_str();
-  cmd->add_option("--maps", o.max_map_snapshots, "Height maps per scenario")->capture_default_str();
+  cmd->add_option("--maps", o.max_map_snapshots, "Height maps per scenario")
+      ->check(integer_in(0, 100, "a figure each"))
+      ->capture_default_str();
   cmd->add_option("--sections", o.max_section_snapshots, "Cross-section curves per scenario")
+      ->check(integer_in(0, 100, "a curve each"))
       ->capture_default_str();
   cmd->add_option("--beverloo-c", o.beverloo.c, "Beverloo discharge coefficient C")
+      ->check(number_in({0.0, 10.0, true, "", "measured C lies near 0.5 to 0.7"}))
       ->capture_default_str();
   cmd->add_option("--beverloo-k", o.beverloo.k, "Beverloo empty-annulus coefficient k")
+      ->check(number_in({0.0, 10.0, false, "", "measured k lies near 1 to 3"}))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
   args->cmd = cmd;

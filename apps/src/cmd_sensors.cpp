@@ -4,15 +4,19 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"
@@ -24,6 +28,10 @@ namespace silosense::app {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
+// A scanner's fan: 1 + azimuths x rings rays per frame, at most about 520,000 (a ray every quarter
+// degree both ways), so that a frame's scan stays a fraction of a second.
+constexpr int kMaxScanAzimuths = 1440;
+constexpr int kMaxScanRings = 360;
 
 struct SensorsArgs {
   std::string input;
@@ -46,23 +54,41 @@ struct SensorsArgs {
 
 constexpr const char* kScanner = "scanner";
 
-// r,theta of one --at (metres, degrees); nullopt after adding a problem.
-std::optional<std::pair<double, double>> parse_at(const std::string& text, io::Problems& problems) {
+// r,theta of one --at (metres, degrees) inside a silo of radius `radius_m`; nullopt after adding
+// a problem. A sensor beyond the wall would read the floor outside, or nothing, as if valid.
+std::optional<std::pair<double, double>> parse_at(const std::string& text, double radius_m,
+                                                  io::Problems& problems) {
   const auto comma = text.find(',');
-  try {
-    if (comma == std::string::npos) throw std::invalid_argument("no comma");
-    std::size_t used = 0;
-    const double r = std::stod(text.substr(0, comma), &used);
-    const double theta = std::stod(text.substr(comma + 1), &used);
-    if (comma + 1 + used != text.size()) throw std::invalid_argument("trailing text");
-    return std::pair{r, theta};
-  } catch (const std::exception&) {
+  double r = 0.0, theta = 0.0;
+  const auto number = [](std::string_view t, double& v) {
+    if (t.size() > 1 && t.front() == '+') t.remove_prefix(1);
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return ec == std::errc() && end == t.data() + t.size();
+  };
+  if (comma == std::string::npos || !number(std::string_view(text).substr(0, comma), r) ||
+      !number(std::string_view(text).substr(comma + 1), theta)) {
     problems.add(
         fmt::format("--at '{}': expected r,theta in metres and degrees, e.g. "
                     "--at 0.5,30",
                     text));
     return std::nullopt;
   }
+  if (!std::isfinite(r) || !std::isfinite(theta) || !(r >= 0.0) ||
+      !(std::abs(theta) <= kMaxAngleDeg)) {
+    problems.add(fmt::format(
+        "--at '{}': r and theta must be finite, r >= 0 m and theta in [-{:g}, {:g}] deg, e.g. "
+        "--at 0.5,30",
+        text, kMaxAngleDeg, kMaxAngleDeg));
+    return std::nullopt;
+  }
+  if (radius_m > 0.0 && r > radius_m * (1.0 + 1e-9)) {
+    problems.add(
+        fmt::format("--at '{}': r = {:g} m is outside the silo wall (radius {:g} m); give r in "
+                    "[0, {:g}] m",
+                    text, r, radius_m, radius_m));
+    return std::nullopt;
+  }
+  return std::pair{r, theta};
 }
 
 // The command's types are surface's level sensors and the scanner.
@@ -76,14 +102,15 @@ surface::SensorType sensor_type(const std::string& name) {
   }
 }
 
-std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double default_mount) {
+std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double default_mount,
+                                             double radius_m) {
   io::Problems problems;
   std::vector<surface::SensorSpec> specs;
   const surface::SensorType type = sensor_type(a.type);
   if (a.at.empty()) problems.add("--at: give at least one sensor position as r,theta (m, degrees)");
   for (std::size_t k = 0; k < a.at.size(); ++k) {
     const std::string& text = a.at[k];
-    const auto at = parse_at(text, problems);
+    const auto at = parse_at(text, radius_m, problems);
     if (!at) continue;
     const auto [r, theta] = *at;
     surface::SensorSpec s = surface::SensorSpec::at_polar(type, r, theta * kDegree);
@@ -99,13 +126,14 @@ std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double defaul
 }
 
 // One scanner per --at, mounted at `mount_m` above the floor.
-std::vector<surface::ScannerSpec> parse_scanners(const SensorsArgs& a, double mount_m) {
+std::vector<surface::ScannerSpec> parse_scanners(const SensorsArgs& a, double mount_m,
+                                                 double radius_m) {
   io::Problems problems;
   std::vector<surface::ScannerSpec> specs;
   if (a.at.empty())
     problems.add("--at: give at least one scanner position as r,theta (m, degrees)");
   for (std::size_t k = 0; k < a.at.size(); ++k) {
-    const auto at = parse_at(a.at[k], problems);
+    const auto at = parse_at(a.at[k], radius_m, problems);
     if (!at) continue;
     const auto [r, theta] = *at;
     surface::ScannerSpec s;
@@ -121,6 +149,11 @@ std::vector<surface::ScannerSpec> parse_scanners(const SensorsArgs& a, double mo
   }
   problems.throw_if_any();
   return specs;
+}
+
+// The wall radius of a surface file without /silo: its height fields' (0, unknown, when none).
+double surface_radius(const std::vector<io::HeightField>& fields) {
+  return fields.empty() ? 0.0 : fields.front().silo_radius_m;
 }
 
 struct FrameReadings {
@@ -274,7 +307,7 @@ int run_scanners(const SensorsArgs& a) {
                       "older silosense), so it does not know the silo height: give the "
                       "scanner's --mount-height",
                       a.input));
-    const auto specs = parse_scanners(a, mount);
+    const auto specs = parse_scanners(a, mount, silo ? silo->radius_m : surface_radius(fields));
     for (std::size_t i = 0; i < fields.size(); ++i) {
       FrameScans f{fields[i].frame_name, fields[i].time_s, fields[i].reference_volume_m3, {}};
       for (const surface::ScannerSpec& spec : specs)
@@ -289,7 +322,8 @@ int run_scanners(const SensorsArgs& a) {
     throw io::InputError(
         fmt::format("{}: no silo geometry (/silo); the scanner needs the wall", a.input));
   const io::SiloGeometry& silo = *reader.info().silo;
-  const auto specs = parse_scanners(a, a.mount_height_m > 0.0 ? a.mount_height_m : silo.height_m);
+  const auto specs =
+      parse_scanners(a, a.mount_height_m > 0.0 ? a.mount_height_m : silo.height_m, silo.radius_m);
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const surface::ParticleBed bed(reader.frame(i), silo);
     FrameScans f{reader.frames()[i].name, bed.time_s(), NAN, {}};
@@ -313,7 +347,7 @@ int run_sensors(const SensorsArgs& a) {
                       "older silosense), so it does not know the silo height: give the radar's "
                       "--mount-height",
                       a.input));
-    const auto specs = parse_specs(a, mount);
+    const auto specs = parse_specs(a, mount, silo ? silo->radius_m : surface_radius(fields));
     for (std::size_t i = 0; i < fields.size(); ++i) {
       frames.push_back({fields[i].frame_name, fields[i].time_s, fields[i].reference_volume_m3,
                         surface::read_sensors(specs, fields[i], i)});
@@ -326,7 +360,7 @@ int run_sensors(const SensorsArgs& a) {
     throw io::InputError(
         fmt::format("{}: no silo geometry (/silo); sensors need the wall", a.input));
   const io::SiloGeometry& silo = *reader.info().silo;
-  const auto specs = parse_specs(a, silo.height_m);
+  const auto specs = parse_specs(a, silo.height_m, silo.radius_m);
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const surface::ParticleBed bed(reader.frame(i), silo);
     frames.push_back(
@@ -352,29 +386,31 @@ void add_sensors_command(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   cmd->add_option("--footprint", args->footprint_m, "Plumb-bob disc radius [m]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(length_rule(true)));
   cmd->add_option("--mount-height", args->mount_height_m,
                   "Radar or scanner height above the floor [m] (default: the silo height)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(length_rule(true)));
   cmd->add_option("--max-polar-angle", args->max_polar_deg,
                   "Scanner: angle of the outermost ring of rays from vertical [degrees]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 89.0));
+      ->check(number_in({0.0, 89.0, false, "deg", "from vertical"}));
   cmd->add_option("--azimuths", args->azimuths, "Scanner: rays per ring")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, kMaxScanAzimuths, "a ray every quarter degree"));
   cmd->add_option("--rings", args->rings, "Scanner: rings of rays besides the one straight down")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_in(0, kMaxScanRings, "a ring every quarter degree"));
   cmd->add_option("--half-angle", args->half_angle_deg, "Radar beam half-angle [degrees]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 89.0));
+      ->check(number_in({0.0, 89.0, false, "deg", "from vertical"}));
   cmd->add_option("--sigma", args->sigma_m, "Gaussian noise standard deviation [m]")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_in(length_rule()));
   cmd->add_option("--bias", args->bias_m, "Constant bias added to every reading [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(number_in(signed_length_rule()));
   cmd->add_option("--seed", args->seed, "Noise seed (sensor k uses seed + k, frame i draw i)")
+      ->check(non_negative_integer())
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Machine-readable output on stdout");
   cmd->callback([&action, args] { action = [args] { return run_sensors(*args); }; });

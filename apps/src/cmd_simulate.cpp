@@ -151,7 +151,7 @@ void add_simulate_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--checkpoint-every", args->checkpoint_every_s,
                   "write the whole run state every SECONDS of wall-clock time (silo scenarios), "
                   "atomically, to --checkpoint (default RUN.h5.ckpt); removed when the run ends")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(kWallClockRule));
   cmd->add_option("--checkpoint", args->checkpoint, "checkpoint file (default RUN.h5.ckpt)");
   cmd->add_option("--resume", args->resume,
                   "continue the run a checkpoint holds (after a crash or a kill); frames and "

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "command.h"
+#include "run_settings_options.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"
@@ -155,14 +156,14 @@ void add_volume_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--spacing", args->options.grid.spacing_m,
                   "Grid spacing [m] (default: a fraction of the "
                   "smallest radius)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(length_rule(true)));
   cmd->add_option("--spacing-fraction", args->options.grid.spacing_fraction,
                   "Grid spacing as a fraction of the smallest radius")
       ->capture_default_str()
-      ->check(CLI::Range(0.01, 10.0));
+      ->check(number_in({0.01, 10.0, false, "", "of the smallest radius"}));
   cmd->add_option("--smoothing", args->options.smoothing_scale_m,
                   "Scale [m] of the smoothed-surface volume (default: one mean diameter)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(length_rule(true)));
   cmd->add_flag("--keep-in-flight", args->keep_in_flight,
                 "Count fast particles touching nothing as surface too");
   cmd->add_flag("--ignore-outside", args->ignore_outside,

@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <charconv>
+#include <cmath>
+#include <system_error>
 #include <tuple>
 
 namespace silosense::app {
@@ -19,46 +22,65 @@ void add_run_settings_options(CLI::App& cmd, optimize::RunSettings& s,
                    "Errors relative to the current volume or the capacity: current or capacity")
         ->capture_default_str();
   }
-  cmd.add_option("--silo-height", s.silo_height_m, "Capacity height H [m]; default from the runs");
+  cmd.add_option("--silo-height", s.silo_height_m, "Capacity height H [m]; default from the runs")
+      ->check(number_in(length_rule()));
   cmd.add_option("--repose-deg", s.repose_angle_deg, "Angle of repose for the cone estimator")
+      ->check(number_in({0.0, 89.0, false, "deg", "an angle of repose"}))
       ->capture_default_str();
   cmd.add_option("--ridge", s.ridge_lambda, "Relative ridge penalty of learned/pod")
+      ->check(number_in({0.0, 1e6, false, "", "relative to the fit's own scale"}))
       ->capture_default_str();
   cmd.add_option("--pod-modes", s.pod_modes, "Surface modes of the pod estimator")
+      ->check(integer_in(1, 1000, "modes of the surfaces, at most one per snapshot"))
       ->capture_default_str();
   cmd.add_option("--tin-wall", s.tin_wall, "TIN wall model: nearest or cone")
       ->capture_default_str();
   cmd.add_option("--sensor", s.sensor, "Sensor model: laser, plumb-bob, radar")
       ->capture_default_str();
   cmd.add_option("--footprint", s.footprint_radius_m, "Plumb-bob disc radius [m]")
+      ->check(number_in(length_rule(true)))
       ->capture_default_str();
   cmd.add_option("--beam-deg", s.beam_half_angle_deg, "Radar beam half-angle [deg]")
+      ->check(number_in({0.0, 89.0, false, "deg", "a half-angle from vertical"}))
       ->capture_default_str();
   cmd.add_option("--mount-height", s.mount_height_m,
-                 "Radar mount height [m]; default the silo height");
-  cmd.add_option("--noise-sigma", s.noise_sigma_m, "Sensor noise [m]")->capture_default_str();
-  cmd.add_option("--noise-bias", s.noise_bias_m, "Sensor bias [m]")->capture_default_str();
+                 "Radar mount height [m]; default the silo height")
+      ->check(number_in(length_rule()));
+  cmd.add_option("--noise-sigma", s.noise_sigma_m, "Sensor noise [m]")
+      ->check(number_in(length_rule()))
+      ->capture_default_str();
+  cmd.add_option("--noise-bias", s.noise_bias_m, "Sensor bias [m]")
+      ->check(number_in(signed_length_rule()))
+      ->capture_default_str();
   cmd.add_option("--seed", s.seed, which.seed_help)
       ->check(non_negative_integer())
       ->capture_default_str();
   if (which.gate_angles) {
     cmd.add_option("--gate-angles", s.gate_angles_deg,
                    "Also present every run turned by these angles [deg]")
-        ->delimiter(',');
+        ->delimiter(',')
+        ->check(number_in({-kMaxAngleDeg, kMaxAngleDeg, false, "deg", "within a turn each way"}));
     cmd.add_option("--gate-angle-count", s.gate_angle_count,
                    "Present every run at N evenly spaced gate angles (0: only as recorded)")
+        ->check(integer_in(0, kMaxGateAngleCount,
+                           "one per degree; each angle adds a copy of every run to the search"))
         ->capture_default_str();
   }
-  cmd.add_option("--frame-stride", s.frame_stride, "Use every N-th frame")->capture_default_str();
+  cmd.add_option("--frame-stride", s.frame_stride, "Use every N-th frame")
+      ->check(integer_in(1, kMaxFrameStride))
+      ->capture_default_str();
   cmd.add_option("--threads", s.threads, "Threads reading the snapshots (footprint sensors)")
+      ->check(integer_in(1, kMaxThreads))
       ->capture_default_str();
   if (which.mount) {
     cmd.add_option("--clearance", s.clearance,
                    "Minimum distance of a sensor from the wall [m]; auto: max(D/20, the "
                    "sensor's footprint at the floor)")
+        ->check(word_or_number_in("auto", length_rule()))
         ->capture_default_str();
     cmd.add_option("--spacing", s.spacing,
                    "Minimum distance between sensors [m]; auto: twice the auto clearance")
+        ->check(word_or_number_in("auto", length_rule()))
         ->capture_default_str();
   }
   if (which.robust) {
@@ -68,6 +90,7 @@ void add_run_settings_options(CLI::App& cmd, optimize::RunSettings& s,
         ->capture_default_str();
     cmd.add_option("--mount-tolerance", s.mount_tolerance,
                    "Mount error d of --robust mount [m]; auto: 0.05 m x D / 6 m")
+        ->check(word_or_number_in("auto", length_rule()))
         ->capture_default_str();
   }
 }
@@ -85,23 +108,30 @@ std::string SearchArgs::sensor_range_text(const optimize::SearchOptions& o) {
 
 void add_search_options(CLI::App& cmd, SearchArgs& a) {
   optimize::SearchOptions& o = a.options;
-  cmd.add_option("--sensors", a.sensors, "Sensor count or range, e.g. 1-4")->capture_default_str();
+  cmd.add_option("--sensors", a.sensors, "Sensor count or range, e.g. 1-4")
+      ->check(sensor_count_limit())
+      ->capture_default_str();
   cmd.add_option("--global", a.global, "Global algorithm: direct-l, crs2, isres, mlsl, none")
       ->capture_default_str();
   cmd.add_option("--local", a.local, "Local algorithm: bobyqa, cobyla, none")
       ->capture_default_str();
   cmd.add_option("--global-restarts", o.global_restarts,
                  "Independent runs of a stochastic global algorithm (crs2, isres)")
+      ->check(integer_in(1, 1000, "each restart repeats the whole global search"))
       ->capture_default_str();
   cmd.add_option("--global-evaluations", o.global_evaluations_per_dim,
                  "Budget of one global run per search dimension")
+      ->check(integer_in(1, 1000000, "objective evaluations per dimension"))
       ->capture_default_str();
   cmd.add_option("--local-evaluations", o.local_evaluations, "Budget per local polish")
+      ->check(integer_in(1, 1000000, "objective evaluations per polish"))
       ->capture_default_str();
   cmd.add_option("--random-starts", o.random_starts, "Local polishes from random layouts")
+      ->check(integer_in(0, 10000, "each start is one more local polish"))
       ->capture_default_str();
   cmd.add_option("--symmetry", o.rotational_symmetry,
                  "Rotational symmetry of the set: 1 none, n n-fold, 0 axisymmetric")
+      ->check(integer_in(0, 360))
       ->capture_default_str();
   cmd.add_option("--forbid", a.forbidden, "Forbidden zone x,y,radius [m] (repeatable)");
 }
@@ -118,7 +148,43 @@ optimize::SearchOptions search_options(const SearchArgs& a) {
 void add_dem_threads_option(CLI::App& cmd, int& threads, const std::string& what) {
   cmd.add_option("--threads", threads,
                  what + " (0: the scenario's run.threads, whose default 0 is all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(integer_in(0, kMaxThreads));
+}
+
+CLI::Validator sensor_count_limit() {
+  return CLI::Validator(
+      [](std::string& text) {
+        const std::string_view t(text);
+        const std::string_view hi =
+            t.substr(t.find('-') == std::string_view::npos ? 0 : t.find('-') + 1);
+        long long n = 0;
+        const auto [end, ec] = std::from_chars(hi.data(), hi.data() + hi.size(), n);
+        if (end != hi.data() + hi.size()) return std::string();  // malformed: parse_sensor_range
+        if (ec == std::errc() && n <= kMaxSensors) return std::string();
+        return fmt::format(
+            "'{}' asks for more than {} sensors; the search has two dimensions per sensor and its "
+            "budget and running time grow with them, and a silo roof rarely carries more than a "
+            "dozen: give at most {}, e.g. 1-4",
+            text, kMaxSensors, kMaxSensors);
+      },
+      fmt::format("COUNT or RANGE up to {}", kMaxSensors));
+}
+
+CLI::Validator random_layout_limit() {
+  return CLI::Validator(
+      [](std::string& text) {
+        if (text.rfind("random:", 0) != 0) return std::string();
+        const std::string_view n(text.c_str() + 7);
+        long long count = 0;
+        const auto [end, ec] = std::from_chars(n.data(), n.data() + n.size(), count);
+        if (end != n.data() + n.size()) return std::string();  // malformed: its own message
+        if (ec == std::errc() && count <= kMaxRandomLayouts) return std::string();
+        return fmt::format(
+            "{} draws more than {} random layouts; each is scored on every snapshot, and 1000 "
+            "already give the distribution's P5 to P95: give random:N with N at most {}",
+            text, kMaxRandomLayouts, kMaxRandomLayouts);
+      },
+      "");
 }
 
 namespace {
@@ -174,6 +240,78 @@ void apply_layout_file_settings(const CLI::App& cmd, const optimize::RunSettings
     s.gate_angles_deg = f.gate_angles_deg;
   }
   p.throw_if_any();
+}
+
+namespace {
+
+// "[0, 1000] m", "(0, 1000] m".
+std::string range_text(const NumberRule& r) {
+  return fmt::format("{}{:g}, {:g}]{}{}", r.min_open ? "(" : "[", r.min, r.max,
+                     r.unit.empty() ? "" : " ", r.unit);
+}
+
+std::string accepted(const NumberRule& r) {
+  return fmt::format("give a number in {}{}", range_text(r),
+                     r.why.empty() ? "" : " (" + r.why + ")");
+}
+
+// The problem with `text` as a number under `r`, or "".
+std::string number_problem(const std::string& text, const NumberRule& r) {
+  std::string_view t(text);
+  if (t.size() > 1 && t.front() == '+') t.remove_prefix(1);
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (end != t.data() + t.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
+    return fmt::format("'{}' is not a number; {}", text, accepted(r));
+  if (ec == std::errc::result_out_of_range || !std::isfinite(v))
+    return fmt::format("{} is not a finite number; {}", text, accepted(r));
+  const bool low = r.min_open ? !(v > r.min) : !(v >= r.min);
+  if (low || !(v <= r.max)) return fmt::format("{} is out of range; {}", text, accepted(r));
+  return "";
+}
+
+}  // namespace
+
+CLI::Validator number_in(const NumberRule& rule) {
+  return CLI::Validator([rule](std::string& text) { return number_problem(text, rule); },
+                        "FLOAT in " + range_text(rule));
+}
+
+CLI::Validator word_or_number_in(const std::string& word, const NumberRule& rule) {
+  return CLI::Validator(
+      [word, rule](std::string& text) {
+        if (text == word) return std::string();
+        const std::string p = number_problem(text, rule);
+        return p.empty() ? p : p + " or " + word;
+      },
+      fmt::format("{} or FLOAT in {}", word, range_text(rule)));
+}
+
+CLI::Validator integer_in(std::int64_t min, std::int64_t max, const std::string& why) {
+  return CLI::Validator(
+      [min, max, why](std::string& text) {
+        std::string_view t(text);
+        if (t.size() > 1 && t.front() == '+') t.remove_prefix(1);
+        std::int64_t v = 0;
+        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        const std::string give = fmt::format("give a whole number in [{}, {}]{}", min, max,
+                                             why.empty() ? "" : " (" + why + ")");
+        if (end != t.data() + t.size() || t.empty() ||
+            (ec != std::errc() && ec != std::errc::result_out_of_range))
+          return fmt::format("'{}' is not a whole number; {}", text, give);
+        if (ec == std::errc::result_out_of_range || v < min || v > max)
+          return fmt::format("{} is out of range; {}", text, give);
+        return std::string();
+      },
+      fmt::format("INT in [{}, {}]", min, max));
+}
+
+NumberRule length_rule(bool positive) {
+  return {0.0, kMaxLengthM, positive, "m", "a length in the silo, within 1 km"};
+}
+
+NumberRule signed_length_rule() {
+  return {-kMaxLengthM, kMaxLengthM, false, "m", "a length in the silo, within 1 km"};
 }
 
 CLI::Validator non_negative_integer() {
