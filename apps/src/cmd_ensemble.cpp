@@ -8,7 +8,7 @@
 
 #include "command.h"
 #include "embedded_scenarios.h"
-#include "run_settings_options.h"
+#include "number_options.h"
 #include "silosense/ensemble/expand.h"
 #include "silosense/ensemble/runner.h"
 #include "silosense/io/errors.h"

@@ -10,7 +10,7 @@
 #include <string_view>
 
 #include "command.h"
-#include "run_settings_options.h"
+#include "number_options.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/lammps_dump.h"
 #include "silosense/io/snapshot_file.h"

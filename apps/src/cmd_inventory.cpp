@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 
 #include "command.h"
-#include "run_settings_options.h"
+#include "number_options.h"
 #include "silosense/inventory/inventory.h"
 #include "silosense/io/atomic_file.h"
 #include "silosense/report/inventory_figure.h"

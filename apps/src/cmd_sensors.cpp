@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "command.h"
-#include "run_settings_options.h"
+#include "number_options.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"

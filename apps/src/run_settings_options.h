@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "number_options.h"
 #include "silosense/optimize/run_settings.h"
 #include "silosense/optimize/search.h"
 
@@ -29,42 +30,12 @@ void add_run_settings_options(CLI::App& cmd, optimize::RunSettings& settings,
 // Each "x,y,r" of --forbid as a zone; throws io::InputError naming a bad one.
 std::vector<optimize::ForbiddenZone> forbidden_zones(const std::vector<std::string>& texts);
 
-// For an unsigned option (a seed): CLI11 would take "-3" as a huge number, so a minus is refused.
-CLI::Validator non_negative_integer();
-
-// Numbers on the command line. CLI11's own checks (PositiveNumber, Range) let NaN through, since
-// every comparison with NaN is false, and take "inf"; these read the text themselves and refuse
-// both, and anything outside the range, with the accepted range and why:
-//   --spacing: nan is not a finite number; give a number in [0, 1000] m (a distance in the silo)
-// `unit` follows the range in the message ("m", "deg"); `why` says where the bound comes from.
-struct NumberRule {
-  double min = 0.0;
-  double max = 0.0;
-  bool min_open = false;  // (min, max]: a value that must be positive
-  std::string unit{};
-  std::string why{};
-};
-CLI::Validator number_in(const NumberRule& rule);
-// The same, or the word `word` (e.g. "auto" of --clearance).
-CLI::Validator word_or_number_in(const std::string& word, const NumberRule& rule);
-// A whole number in [min, max], written in decimal digits.
-CLI::Validator integer_in(std::int64_t min, std::int64_t max, const std::string& why = {});
 // --sensors "3" or "1-4": a count beyond kMaxSensors is refused (a malformed text is left to
 // optimize::parse_sensor_range, whose message shows the form).
 CLI::Validator sensor_count_limit();
 // --layout NAME: random:N with N beyond kMaxRandomLayouts is refused.
 CLI::Validator random_layout_limit();
 
-// The bounds the commands share. Lengths stay within a kilometre (ten times the largest silos'
-// height), angles within a turn each way.
-inline constexpr double kMaxLengthM = 1000.0;
-inline constexpr double kMaxAngleDeg = 360.0;
-NumberRule length_rule(bool positive = false);  // [0, 1000] m, or (0, 1000] m
-NumberRule signed_length_rule();                // [-1000, 1000] m
-// Wall-clock periods (checkpoints, progress lines): positive, within a year.
-inline const NumberRule kWallClockRule{0.0, 3.2e7, true, "s", "wall-clock seconds, within a year"};
-// A coordinate of a dump's frame: the bound of io::kMaxDumpCoordinate.
-inline const NumberRule kDumpCoordinateRule{-1e6, 1e6, false, "m", "the dump's box bounds"};
 // Search sizes: each bounds how long a command runs. The search has two dimensions per sensor and
 // its budget grows with them; a roof rarely carries more than a dozen sensors.
 inline constexpr int kMaxSensors = 32;
@@ -72,7 +43,6 @@ inline constexpr int kMaxGateAngleCount = 360;  // one per degree
 inline constexpr int kMaxBootstrapDraws = 100000;
 inline constexpr int kMaxRandomLayouts = 100000;  // random:N of evaluate
 inline constexpr std::int64_t kMaxFrameStride = 1000000;
-inline constexpr int kMaxThreads = 1024;
 
 // The search options of `optimize`. The ones given as text (sensor range, algorithm names,
 // forbidden zones) start as the text of SearchOptions' defaults and are parsed by

@@ -13,6 +13,7 @@ endif()
 silosense_test(report_regression_tests
   SOURCES test_report.cpp test_report_cli.cpp test_report_study.cpp ${PROJECT_SOURCE_DIR}/apps/src/cmd_report.cpp
           ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp ${PROJECT_SOURCE_DIR}/apps/src/run_settings_options.cpp
+          ${PROJECT_SOURCE_DIR}/apps/src/number_options.cpp
   LIBS ${report_libs}
   LABEL regression)
 if(TARGET report_regression_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out

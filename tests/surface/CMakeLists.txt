@@ -10,6 +10,7 @@ silosense_test(surface_unit_tests
 silosense_test(surface_command_tests
   SOURCES test_commands.cpp ${PROJECT_SOURCE_DIR}/apps/src/cmd_volume.cpp
           ${PROJECT_SOURCE_DIR}/apps/src/cmd_sensors.cpp ${PROJECT_SOURCE_DIR}/apps/src/run_guarded.cpp
+          ${PROJECT_SOURCE_DIR}/apps/src/number_options.cpp
   LIBS silosense::surface silosense::io CLI11::CLI11 fmt::fmt
   LABEL regression)
 if(TARGET surface_command_tests)  # absent when SILOSENSE_TEST_LABELS leaves it out
