@@ -48,6 +48,10 @@ CLI::Validator word_or_number_in(const std::string& word, const NumberRule& rule
   return CLI::Validator(
       [word, rule](std::string& text) {
         if (text == word) return std::string();
+        // Text that is no number at all is left to the command, whose message shows the forms.
+        double v = 0.0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (end != text.data() + text.size() || text.empty()) return std::string();
         const std::string p = number_problem(text, rule);
         return p.empty() ? p : p + " or " + word;
       },

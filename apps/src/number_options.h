@@ -25,7 +25,8 @@ struct NumberRule {
   std::string why{};
 };
 CLI::Validator number_in(const NumberRule& rule);
-// The same, or the word `word` (e.g. "auto" of --clearance).
+// The same, or the word `word` (e.g. "auto" of --clearance); text that is neither a number nor
+// the word is left to the command's own parser, whose message shows the accepted forms.
 CLI::Validator word_or_number_in(const std::string& word, const NumberRule& rule);
 // A whole number in [min, max], written in decimal digits.
 CLI::Validator integer_in(std::int64_t min, std::int64_t max, const std::string& why = {});

@@ -207,7 +207,8 @@ TEST(OptimizeCli, NonFiniteGateAnglesAndNegativeSeedsAreRefused) {
   const auto nan_angles = silosense::test::run_silosense(fmt::format(
       "optimize {} --gate-angles 0,nan --sensors 1 -q", silosense::test::quoted(train)));
   EXPECT_EQ(nan_angles.code, 2);
-  EXPECT_NE(nan_angles.err.find("--gate-angles nan"), std::string::npos) << nan_angles.err;
+  EXPECT_NE(nan_angles.err.find("--gate-angles: nan is not a finite number"), std::string::npos)
+      << nan_angles.err;
   const auto negative = silosense::test::run_silosense(
       fmt::format("optimize {} --seed -3 --sensors 1 -q", silosense::test::quoted(train)));
   EXPECT_EQ(negative.code, 2);

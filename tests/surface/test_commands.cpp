@@ -144,7 +144,9 @@ TEST_F(Commands, BadInputExitsTwo) {
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(run({"sensors", run_, "--at", "0,0", "--type", "scanner", "--max-polar-angle", "95"}),
             app::kExitBadInput);
-  EXPECT_EQ(run({"sensors", run_, "--at", "0.3,0", "--type", "scanner"}), app::kExitOk);
+  EXPECT_EQ(run({"sensors", run_, "--at", "0.1,0", "--type", "scanner"}), app::kExitOk);
+  // Outside the wall (R = 0.15 m) a scanner would scan the floor beyond it as if inside.
+  EXPECT_EQ(run({"sensors", run_, "--at", "0.3,0", "--type", "scanner"}), app::kExitBadInput);
   ::testing::internal::GetCapturedStderr();
 }
 
