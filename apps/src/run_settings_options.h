@@ -3,9 +3,11 @@
 // (optimize::RunSettings, optimize::SearchOptions, optimize::MountConstraints), so that every
 // default lives in one place: the struct's default member initialisers. `--help` shows them.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "number_options.h"
 #include "silosense/optimize/run_settings.h"
 #include "silosense/optimize/search.h"
 
@@ -28,8 +30,19 @@ void add_run_settings_options(CLI::App& cmd, optimize::RunSettings& settings,
 // Each "x,y,r" of --forbid as a zone; throws io::InputError naming a bad one.
 std::vector<optimize::ForbiddenZone> forbidden_zones(const std::vector<std::string>& texts);
 
-// For an unsigned option (a seed): CLI11 would take "-3" as a huge number, so a minus is refused.
-CLI::Validator non_negative_integer();
+// --sensors "3" or "1-4": a count beyond kMaxSensors is refused (a malformed text is left to
+// optimize::parse_sensor_range, whose message shows the form).
+CLI::Validator sensor_count_limit();
+// --layout NAME: random:N with N beyond kMaxRandomLayouts is refused.
+CLI::Validator random_layout_limit();
+
+// Search sizes: each bounds how long a command runs. The search has two dimensions per sensor and
+// its budget grows with them; a roof rarely carries more than a dozen sensors.
+inline constexpr int kMaxSensors = 32;
+inline constexpr int kMaxGateAngleCount = 360;  // one per degree
+inline constexpr int kMaxBootstrapDraws = 100000;
+inline constexpr int kMaxRandomLayouts = 100000;  // random:N of evaluate
+inline constexpr std::int64_t kMaxFrameStride = 1000000;
 
 // The search options of `optimize`. The ones given as text (sensor range, algorithm names,
 // forbidden zones) start as the text of SearchOptions' defaults and are parsed by
