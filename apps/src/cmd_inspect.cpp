@@ -69,6 +69,8 @@ FileSummary summarize(const std::string& path) {
   }
   try {
     s.history_length = reader.history().size();
+  } catch (const io::InputError& e) {
+    s.history_error = e.what();
   } catch (const io::RuntimeFailure& e) {
     s.history_error = e.what();
   }
@@ -264,7 +266,9 @@ int run_inspect(const std::string& path, bool json) {
   io::Problems problems;
   for (const auto& f : s.frames)
     if (!f.error.empty()) problems.add(f.error);
-  if (!s.history_error.empty()) problems.add(path + ": /history: " + s.history_error);
+  if (!s.history_error.empty())
+    problems.add(s.history_error.starts_with(path) ? s.history_error
+                                                   : path + ": /history: " + s.history_error);
   problems.throw_if_any();
   return kExitOk;
 }

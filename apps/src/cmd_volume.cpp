@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "command.h"
+#include "silosense/io/atomic_file.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"
@@ -54,6 +55,7 @@ nlohmann::ordered_json frame_json(const std::string& name, const surface::FrameV
 }
 
 int run_volume(const VolumeArgs& a) {
+  io::refuse_output_over_input(a.output, "-o", {a.run});
   const io::SnapshotReader reader(a.run);
   const io::RunInfo& info = reader.info();
   if (!info.silo) {
@@ -89,9 +91,10 @@ int run_volume(const VolumeArgs& a) {
   std::string first_note;
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const std::string& name = reader.frames()[i].name;
+    const io::Frame frame = reader.frame(i);  // its errors name the file and the frame
     surface::FrameSurface s;
     try {
-      s = surface::analyse_frame(reader.frame(i), info, options);
+      s = surface::analyse_frame(frame, info, options);
     } catch (const io::InputError& e) {
       std::vector<std::string> lines;
       for (const auto& p : e.problems())
@@ -126,6 +129,7 @@ int run_volume(const VolumeArgs& a) {
       }
     }
   }
+  if (writer) writer->close();
   if (!unmeasured.empty())
     fmt::print("particle_m3, poros.: - in {} of {} frames ({}{}): {} (frame {})\n",
                unmeasured.size(), reader.frame_count(), unmeasured.front(),

@@ -1,14 +1,57 @@
-#include "h5_util.h"
+#include "silosense/io/h5_util.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <poll.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <type_traits>
 
 #include "silosense/io/errors.h"
 
 namespace silosense::io::h5 {
 
+namespace {
+
+// HDF5 1.10 keeps the identifier of a file whose H5Fclose failed (its last metadata could not
+// be written: a full disk), with the file's structures already half freed; its exit handler
+// (H5close at exit) then closes it again and crashes. So the library's own handler is replaced
+// by one that terminates the library only when every file closed cleanly; after a failed close
+// the process leaves the rest to the system (the file itself is removed by its writer).
+std::atomic<bool> g_unclosed_file{false};
+
+void terminate_library() {
+  if (!g_unclosed_file.load()) H5close();
+}
+
+const bool kExitHandlerInstalled = [] {
+  H5dont_atexit();
+  std::atexit(terminate_library);
+  return true;
+}();
+
+}  // namespace
+
+void note_unclosed_file() {
+  (void)kExitHandlerInstalled;
+  g_unclosed_file.store(true);
+}
+
 void Handle::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
     case H5I_FILE:
-      H5Fclose(id_);
+      if (H5Fclose(id_) < 0) note_unclosed_file();
       break;
     case H5I_GROUP:
       H5Gclose(id_);
@@ -37,10 +80,85 @@ void Handle::reset() {
 void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 namespace {
-void check(herr_t status, const std::string& what) {
-  if (status < 0) throw RuntimeFailure("HDF5: " + what + " failed");
+
+herr_t collect_error(unsigned, const H5E_error2_t* e, void* data) {
+  auto* out = static_cast<std::vector<std::string>*>(data);
+  if (e->desc != nullptr && *e->desc != '\0') out->emplace_back(e->desc);
+  return 0;
 }
+
 }  // namespace
+
+std::string error_text() {
+  std::vector<std::string> descs;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &descs);
+  // The system's reason, where a driver call failed ("..., error message = 'File too large', ...").
+  for (auto it = descs.rbegin(); it != descs.rend(); ++it) {
+    const auto at = it->find("error message = '");
+    if (at == std::string::npos) continue;
+    const auto from = at + 17;
+    const auto to = it->find('\'', from);
+    return it->substr(from, to == std::string::npos ? std::string::npos : to - from);
+  }
+  if (descs.empty()) return "HDF5 gave no reason";
+  // The innermost message is the most specific one.
+  return descs.back();
+}
+
+namespace {
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw RuntimeFailure(fmt::format("cannot {}: {}", what, error_text()));
+}
+
+Handle file_access(bool locking) {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  if (!locking) H5Pset_file_locking(fapl.get(), false, true);
+  return fapl;
+}
+
+}  // namespace
+
+Handle create_file(const std::string& path) {
+  const Handle fapl = file_access(true);
+  return Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+}
+
+Handle open_file_readonly(const std::string& path) {
+  const Handle fapl = file_access(false);
+  return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()));
+}
+
+Handle open_file_readwrite(const std::string& path) {
+  const Handle fapl = file_access(true);
+  return Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()));
+}
+
+void close_file(Handle& file, const std::string& what) {
+  if (!file.valid()) return;
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) {
+    const std::string reason = error_text();
+    file.reset();
+    throw RuntimeFailure(fmt::format("cannot {}: {}", what, reason));
+  }
+  const hid_t id = file.release();
+  if (H5Fclose(id) < 0) {
+    const std::string reason = error_text();
+    note_unclosed_file();
+    throw RuntimeFailure(fmt::format("cannot {}: {}", what, reason));
+  }
+}
+
+bool being_written(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  if (!locked) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return locked;
+}
 
 bool exists(hid_t loc, const std::string& name) {
   return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
@@ -52,18 +170,26 @@ Handle open_group(hid_t loc, const std::string& name) {
 
 Handle create_group(hid_t loc, const std::string& name) {
   Handle g(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  if (!g.valid()) throw RuntimeFailure("HDF5: cannot create group " + name);
+  if (!g.valid())
+    throw RuntimeFailure(fmt::format("cannot create group {}: {}", name, error_text()));
   return g;
 }
 
 namespace {
+
 void write_scalar_attr(hid_t obj, const std::string& name, hid_t type, const void* value) {
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   Handle space(H5Screate(H5S_SCALAR));
   Handle attr(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr.valid()) throw RuntimeFailure("HDF5: cannot create attribute " + name);
-  check(H5Awrite(attr.get(), type, value), "writing attribute " + name);
+  if (!attr.valid())
+    throw RuntimeFailure(fmt::format("cannot create attribute {}: {}", name, error_text()));
+  check(H5Awrite(attr.get(), type, value), "write attribute " + name);
 }
+
+// The largest string or dataset the readers accept, against a damaged size field: a run's
+// scenario text is a few KiB, a frame a few MiB.
+constexpr std::size_t kMaxStringBytes = std::size_t{64} << 20;
+
 }  // namespace
 
 void write_attr(hid_t obj, const std::string& name, double value) {
@@ -73,54 +199,209 @@ void write_attr(hid_t obj, const std::string& name, std::int64_t value) {
   write_scalar_attr(obj, name, H5T_NATIVE_INT64, &value);
 }
 void write_attr(hid_t obj, const std::string& name, const std::string& value) {
-  // Variable-length UTF-8 string: what h5py reads back as str.
+  // Fixed-length: a variable-length string lives in the file's global heap, whose damage
+  // crashes HDF5's reader (1.10) instead of failing the read.
   Handle type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_size(type.get(), std::max<std::size_t>(1, value.size()));
+  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  const char* c = value.c_str();
-  write_scalar_attr(obj, name, type.get(), &c);
+  const std::string data = value.empty() ? std::string(1, '\0') : value;
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle attr(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid() && value.size() > 60000) {
+    // A file in the 1.6 format (created elsewhere without create_file) cannot hold an attribute
+    // over 64 KiB; there the long text goes to the global heap as before.
+    Handle vl(H5Tcopy(H5T_C_S1));
+    H5Tset_size(vl.get(), H5T_VARIABLE);
+    H5Tset_cset(vl.get(), H5T_CSET_UTF8);
+    const char* c = value.c_str();
+    write_scalar_attr(obj, name, vl.get(), &c);
+    return;
+  }
+  if (!attr.valid())
+    throw RuntimeFailure(fmt::format("cannot create attribute {}: {}", name, error_text()));
+  check(H5Awrite(attr.get(), type.get(), data.data()), "write attribute " + name);
+}
+
+namespace {
+
+// The attribute `name` of `obj`, open, once it is known to hold one element; nullopt when
+// absent. Throws InputError naming `where` otherwise.
+std::optional<Handle> open_single_attr(hid_t obj, const std::string& name,
+                                       const std::string& where) {
+  const htri_t there = H5Aexists(obj, name.c_str());
+  if (there == 0) return std::nullopt;
+  Handle attr(there > 0 ? H5Aopen(obj, name.c_str(), H5P_DEFAULT) : H5I_INVALID_HID);
+  if (!attr.valid())
+    throw InputError(fmt::format(
+        "{}: attribute '{}' cannot be read ({}); the file is damaged: restore it or write it "
+        "again",
+        where, name, error_text()));
+  Handle space(H5Aget_space(attr.get()));
+  const H5S_class_t cls = space.valid() ? H5Sget_simple_extent_type(space.get()) : H5S_NO_CLASS;
+  const hssize_t n = space.valid() ? H5Sget_simple_extent_npoints(space.get()) : -1;
+  if (!(cls == H5S_SCALAR || (cls == H5S_SIMPLE && n == 1)))
+    throw InputError(
+        fmt::format("{}: attribute '{}' holds {} values, not one; the file is damaged or was not "
+                    "written by silosense",
+                    where, name, n < 0 ? std::string("no readable") : std::to_string(n)));
+  return std::optional<Handle>(std::move(attr));
+}
+
+[[noreturn]] void wrong_kind(const std::string& where, const std::string& name, const char* want) {
+  throw InputError(
+      fmt::format("{}: attribute '{}' is not {}; the file is damaged or was not written by "
+                  "silosense",
+                  where, name, want));
+}
+
+[[noreturn]] void unreadable_attr(const std::string& where, const std::string& name) {
+  throw InputError(fmt::format(
+      "{}: attribute '{}' cannot be read ({}); the file is damaged: restore it or write it again",
+      where, name, error_text()));
+}
+
+// Reads a variable-length string (files of format version 1) in a child process: HDF5 1.10
+// reads it from the global heap without checking the heap's sizes, so a damaged heap can
+// crash the reading process. The child sends the text through a pipe; a child that dies,
+// fails or takes over 10 s means a damaged attribute.
+std::optional<std::string> read_variable_string(hid_t attr, hid_t file_type) {
+  Handle mem(H5Tcopy(H5T_C_S1));
+  H5Tset_size(mem.get(), H5T_VARIABLE);
+  H5Tset_cset(mem.get(), H5Tget_cset(file_type));
+  int fds[2];
+  if (::pipe(fds) != 0) return std::nullopt;
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return std::nullopt;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, STDERR_FILENO);
+    char* c = nullptr;
+    if (H5Aread(attr, mem.get(), &c) < 0 || c == nullptr) ::_exit(3);
+    const std::size_t n = ::strnlen(c, kMaxStringBytes + 1);
+    if (n > kMaxStringBytes) ::_exit(4);
+    std::size_t done = 0;
+    while (done < n) {
+      const ssize_t w = ::write(fds[1], c + done, n - done);
+      if (w <= 0) ::_exit(5);
+      done += static_cast<std::size_t>(w);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string out;
+  char buf[65536];
+  bool timed_out = false;
+  for (;;) {
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, 10000);
+    if (ready == 0) {
+      timed_out = true;
+      break;
+    }
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    const ssize_t r = ::read(fds[0], buf, sizeof buf);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    out.append(buf, static_cast<std::size_t>(r));
+    if (out.size() > kMaxStringBytes) break;
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
+std::optional<double> read_attr_double(hid_t obj, const std::string& name,
+                                       const std::string& where) {
+  const auto attr = open_single_attr(obj, name, where);
+  if (!attr) return std::nullopt;
+  Handle type(H5Aget_type(attr->get()));
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if ((cls != H5T_FLOAT && cls != H5T_INTEGER) || H5Tget_size(type.get()) > 16)
+    wrong_kind(where, name, "a number");
+  double v = 0.0;
+  if (H5Aread(attr->get(), H5T_NATIVE_DOUBLE, &v) < 0) unreadable_attr(where, name);
+  return v;
+}
+
+std::optional<std::int64_t> read_attr_int(hid_t obj, const std::string& name,
+                                          const std::string& where) {
+  const auto attr = open_single_attr(obj, name, where);
+  if (!attr) return std::nullopt;
+  Handle type(H5Aget_type(attr->get()));
+  if (H5Tget_class(type.get()) != H5T_INTEGER || H5Tget_size(type.get()) > 8)
+    wrong_kind(where, name, "an integer");
+  std::int64_t v = 0;
+  if (H5Aread(attr->get(), H5T_NATIVE_INT64, &v) < 0) unreadable_attr(where, name);
+  return v;
+}
+
+std::optional<std::string> read_attr_string(hid_t obj, const std::string& name,
+                                            const std::string& where) {
+  const auto attr = open_single_attr(obj, name, where);
+  if (!attr) return std::nullopt;
+  Handle type(H5Aget_type(attr->get()));
+  if (H5Tget_class(type.get()) != H5T_STRING) wrong_kind(where, name, "a string");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    auto s = read_variable_string(attr->get(), type.get());
+    if (!s)
+      throw InputError(fmt::format(
+          "{}: attribute '{}' (a variable-length string) cannot be read: the file is damaged; "
+          "restore it or write it again",
+          where, name));
+    return s;
+  }
+  const std::size_t size = H5Tget_size(type.get());
+  if (size == 0 || size > kMaxStringBytes)
+    throw InputError(fmt::format(
+        "{}: attribute '{}' claims a string of {} bytes; the file is damaged: restore it or "
+        "write it again",
+        where, name, size));
+  // Read as stored (no conversion), then cut at the first null (null-terminated or -padded).
+  std::string out(size, '\0');
+  Handle mem(H5Tcopy(type.get()));
+  if (H5Aread(attr->get(), mem.get(), out.data()) < 0) unreadable_attr(where, name);
+  const auto end = out.find('\0');
+  if (end != std::string::npos) out.resize(end);
+  return out;
 }
 
 std::optional<double> read_attr_double(hid_t obj, const std::string& name) {
-  if (H5Aexists(obj, name.c_str()) <= 0) return std::nullopt;
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
-  Handle type(H5Aget_type(attr.get()));
-  if (H5Tget_class(type.get()) != H5T_FLOAT && H5Tget_class(type.get()) != H5T_INTEGER)
+  try {
+    return read_attr_double(obj, name, "");
+  } catch (const InputError&) {
     return std::nullopt;
-  double v = 0.0;
-  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0) return std::nullopt;
-  return v;
-}
-
-std::optional<std::int64_t> read_attr_int(hid_t obj, const std::string& name) {
-  if (H5Aexists(obj, name.c_str()) <= 0) return std::nullopt;
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
-  Handle type(H5Aget_type(attr.get()));
-  if (H5Tget_class(type.get()) != H5T_INTEGER) return std::nullopt;
-  std::int64_t v = 0;
-  if (H5Aread(attr.get(), H5T_NATIVE_INT64, &v) < 0) return std::nullopt;
-  return v;
-}
-
-std::optional<std::string> read_attr_string(hid_t obj, const std::string& name) {
-  if (H5Aexists(obj, name.c_str()) <= 0) return std::nullopt;
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
-  Handle type(H5Aget_type(attr.get()));
-  if (H5Tget_class(type.get()) != H5T_STRING) return std::nullopt;
-  if (H5Tis_variable_str(type.get()) > 0) {
-    Handle mem(H5Tcopy(H5T_C_S1));
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
-    char* c = nullptr;
-    if (H5Aread(attr.get(), mem.get(), &c) < 0 || c == nullptr) return std::nullopt;
-    std::string out(c);
-    H5free_memory(c);
-    return out;
   }
-  std::string out(H5Tget_size(type.get()), '\0');
-  if (H5Aread(attr.get(), type.get(), out.data()) < 0) return std::nullopt;
-  out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
-  return out;
+}
+std::optional<std::int64_t> read_attr_int(hid_t obj, const std::string& name) {
+  try {
+    return read_attr_int(obj, name, "");
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+std::optional<std::string> read_attr_string(hid_t obj, const std::string& name) {
+  try {
+    return read_attr_string(obj, name, "");
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
 namespace {
@@ -153,8 +434,10 @@ void write_array(hid_t loc, const std::string& name, hid_t type, const void* dat
   Handle space(H5Screate_simple(cols > 0 ? 2 : 1, dims, nullptr));
   Handle ds(
       H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  if (!ds.valid()) throw RuntimeFailure("HDF5: cannot create dataset " + name);
-  if (rows > 0) check(H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+  if (!ds.valid())
+    throw RuntimeFailure(fmt::format("cannot create dataset {}: {}", name, error_text()));
+  if (rows > 0)
+    check(H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
 }
 }  // namespace
 
@@ -173,33 +456,65 @@ std::vector<hsize_t> shape(hid_t loc, const std::string& name) {
       info.type != H5O_TYPE_DATASET)
     return {};
   Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT));
-  Handle space(H5Dget_space(ds.get()));
-  int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank <= 0) return std::vector<hsize_t>{};
+  Handle space(ds.valid() ? H5Dget_space(ds.get()) : H5I_INVALID_HID);
+  const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank <= 0 || rank > 32) return std::vector<hsize_t>{};
   std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
   return dims;
 }
 
 namespace {
+
+// Bytes a dataset may claim: its file's size times a margin for compression (a grid of NaN
+// outside the wall deflates well), and never less than 64 MiB.
+std::uint64_t plausible_bytes(hid_t loc) {
+  hsize_t file_size = 0;
+  const Handle file(H5Iget_file_id(loc));
+  if (file.valid()) H5Fget_filesize(file.get(), &file_size);
+  return std::max<std::uint64_t>(std::uint64_t{64} << 20, std::uint64_t{1024} * file_size);
+}
+
 template <typename T>
-std::vector<T> read_all(hid_t loc, const std::string& name, hid_t mem_type) {
+std::vector<T> read_all(hid_t loc, const std::string& name, hid_t mem_type,
+                        const std::string* where) {
+  const auto fail = [&](const std::string& why) -> std::vector<T> {
+    if (where == nullptr)
+      throw RuntimeFailure(fmt::format("cannot read dataset {}: {}", name, why));
+    throw InputError(
+        fmt::format("{}: dataset '{}' {}; the file is damaged or truncated: restore "
+                    "it or write it again",
+                    *where, name, why));
+  };
   Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT));
-  if (!ds.valid()) throw RuntimeFailure("cannot open dataset " + name);
+  if (!ds.valid()) return fail(fmt::format("cannot be opened ({})", error_text()));
+  Handle type(H5Dget_type(ds.get()));
+  const H5T_class_t cls = type.valid() ? H5Tget_class(type.get()) : H5T_NO_CLASS;
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER) return fail("is not numeric");
+  if (std::is_integral_v<T> && cls != H5T_INTEGER) return fail("is not integer");
   Handle space(H5Dget_space(ds.get()));
-  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  std::vector<T> out(static_cast<std::size_t>(n < 0 ? 0 : n));
+  const hssize_t n = space.valid() ? H5Sget_simple_extent_npoints(space.get()) : -1;
+  if (n < 0) return fail("has no readable shape");
+  if (static_cast<std::uint64_t>(n) > plausible_bytes(loc) / sizeof(T))
+    return fail(fmt::format("claims {} values, more than the file can hold", n));
+  std::vector<T> out(static_cast<std::size_t>(n));
   if (!out.empty() && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    throw RuntimeFailure("cannot read dataset " + name + " (the file may be truncated)");
+    return fail(fmt::format("cannot be read ({})", error_text()));
   return out;
 }
 }  // namespace
 
 std::vector<double> read_doubles(hid_t loc, const std::string& name) {
-  return read_all<double>(loc, name, H5T_NATIVE_DOUBLE);
+  return read_all<double>(loc, name, H5T_NATIVE_DOUBLE, nullptr);
 }
 std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name) {
-  return read_all<std::int64_t>(loc, name, H5T_NATIVE_INT64);
+  return read_all<std::int64_t>(loc, name, H5T_NATIVE_INT64, nullptr);
+}
+std::vector<double> read_doubles(hid_t loc, const std::string& name, const std::string& where) {
+  return read_all<double>(loc, name, H5T_NATIVE_DOUBLE, &where);
+}
+std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name, const std::string& where) {
+  return read_all<std::int64_t>(loc, name, H5T_NATIVE_INT64, &where);
 }
 
 void create_series(hid_t loc, const std::string& name, hid_t type) {
@@ -211,25 +526,27 @@ void create_series(hid_t loc, const std::string& name, hid_t type) {
   H5Pset_chunk(plist.get(), 1, chunk);
   Handle ds(
       H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT));
-  if (!ds.valid()) throw RuntimeFailure("HDF5: cannot create series " + name);
+  if (!ds.valid())
+    throw RuntimeFailure(fmt::format("cannot create series {}: {}", name, error_text()));
 }
 
 void append_series(hid_t loc, const std::string& name, hid_t mem_type, const void* data,
                    std::size_t count) {
   if (count == 0) return;
   Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT));
-  if (!ds.valid()) throw RuntimeFailure("HDF5: cannot open series " + name);
+  if (!ds.valid())
+    throw RuntimeFailure(fmt::format("cannot open series {}: {}", name, error_text()));
   Handle space(H5Dget_space(ds.get()));
   hsize_t old_size = 0;
   H5Sget_simple_extent_dims(space.get(), &old_size, nullptr);
   hsize_t new_size = old_size + count;
-  check(H5Dset_extent(ds.get(), &new_size), "extending " + name);
+  check(H5Dset_extent(ds.get(), &new_size), "extend " + name);
   Handle file_space(H5Dget_space(ds.get()));
   hsize_t start = old_size, n = count;
   H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &n, nullptr);
   Handle mem_space(H5Screate_simple(1, &n, nullptr));
   check(H5Dwrite(ds.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
-        "appending to " + name);
+        "append to " + name);
 }
 
 }  // namespace silosense::io::h5

@@ -64,6 +64,53 @@ struct SnapshotWriter::Impl {
   HistoryColumns pending;
   std::size_t history_written = 0;
   std::vector<XdmfFrame> xdmf_frames;
+  bool failed = false;  // a write failed: the file is closed and every later call refused
+
+  // Appends the pending history and flushes; throws RuntimeFailure with HDF5's reason.
+  void flush_now() {
+    auto& p = pending;
+    if (p.size() > 0) {
+      auto g = h5::open_group(file.get(), "history");
+      const auto n = p.size();
+      h5::append_series(g.get(), "time_s", H5T_NATIVE_DOUBLE, p.time_s.data(), n);
+      h5::append_series(g.get(), "step", H5T_NATIVE_INT64, p.step.data(), n);
+      h5::append_series(g.get(), "mass_inside_kg", H5T_NATIVE_DOUBLE, p.mass_inside_kg.data(), n);
+      h5::append_series(g.get(), "particles_inside", H5T_NATIVE_INT64, p.particles_inside.data(),
+                        n);
+      h5::append_series(g.get(), "kinetic_energy_j", H5T_NATIVE_DOUBLE, p.kinetic_energy_j.data(),
+                        n);
+      h5::append_series(g.get(), "mechanical_ratio", H5T_NATIVE_DOUBLE, p.mechanical_ratio.data(),
+                        n);
+      h5::append_series(g.get(), "max_overlap_ratio", H5T_NATIVE_DOUBLE, p.max_overlap_ratio.data(),
+                        n);
+      h5::append_series(g.get(), "contacts", H5T_NATIVE_INT64, p.contacts.data(), n);
+      history_written += n;
+      p.clear();
+    }
+    if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0)
+      throw RuntimeFailure("cannot flush: " + h5::error_text());
+  }
+
+  // Runs one write step; on failure closes the file (so that nothing is left for HDF5 to flush
+  // at exit) and throws RuntimeFailure "<path>: cannot <what>: <HDF5's reason>".
+  template <typename F>
+  void guarded(const std::string& what, F&& step) {
+    if (failed)
+      throw RuntimeFailure(
+          fmt::format("{}: cannot {}: an earlier write to the file failed", path, what));
+    try {
+      step();
+    } catch (const RuntimeFailure& e) {
+      failed = true;
+      file.reset();
+      std::string reason = e.what();
+      if (reason.starts_with("cannot ")) reason.erase(0, 7);
+      throw RuntimeFailure(fmt::format(
+          "{}: cannot {}: {}; free space on the disk or write the run elsewhere, then run it "
+          "again",
+          path, what, reason));
+    }
+  }
 };
 
 SnapshotWriter::SnapshotWriter(const std::string& path, const RunInfo& info, Mode mode)
@@ -71,45 +118,54 @@ SnapshotWriter::SnapshotWriter(const std::string& path, const RunInfo& info, Mod
   h5::silence_errors();
   impl_->path = path;
   if (mode == Mode::kAppend) {
-    impl_->file = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    {
+      // Read (and closed) before the file is opened for writing.
+      SnapshotReader existing(path);
+      if (existing.info().scenario_text != info.scenario_text)
+        throw InputError(fmt::format(
+            "{}: holds a run of scenario \"{}\", not of \"{}\" as given; it is not the run file "
+            "this checkpoint belongs to (or it was replaced); rerun the scenario",
+            path, existing.info().scenario_name, info.scenario_name));
+      for (const auto& m : existing.frames())
+        impl_->xdmf_frames.push_back({m.name, m.time_s, m.particle_count});
+    }
+    impl_->file = h5::open_file_readwrite(path);
     if (!impl_->file.valid())
-      throw RuntimeFailure(fmt::format("{}: cannot reopen the run file to continue it", path));
-    SnapshotReader existing(path);
-    if (existing.info().scenario_text != info.scenario_text)
-      throw InputError(fmt::format(
-          "{}: holds a run of scenario \"{}\", not of \"{}\" as given; it is not the run file "
-          "this checkpoint belongs to (or it was replaced); rerun the scenario",
-          path, existing.info().scenario_name, info.scenario_name));
-    for (const auto& m : existing.frames())
-      impl_->xdmf_frames.push_back({m.name, m.time_s, m.particle_count});
+      throw RuntimeFailure(
+          fmt::format("{}: cannot reopen the run file to continue it: {}", path, h5::error_text()));
     auto history = h5::open_group(impl_->file.get(), "history");
     const auto dims = h5::shape(history.get(), "time_s");
     impl_->history_written = dims.empty() ? 0 : static_cast<std::size_t>(dims[0]);
     return;
   }
-  impl_->file = h5::Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  impl_->file = h5::create_file(path);
   if (!impl_->file.valid())
     throw RuntimeFailure(fmt::format(
-        "{}: cannot create the snapshot file; check that the folder exists and is writable", path));
-  const hid_t f = impl_->file.get();
-  h5::write_attr(f, "format", std::string(kSnapshotFormat));
-  h5::write_attr(f, "version", static_cast<std::int64_t>(kSnapshotVersion));
-  h5::write_attr(f, "scenario_name", info.scenario_name);
-  h5::write_attr(f, "scenario", info.scenario_text);
-  h5::write_attr(f, "tool_version",
-                 info.tool_version.empty() ? version_string() : info.tool_version);
-  if (info.silo) write_silo(f, *info.silo);
-  write_materials(f, info.materials);
-  create_history(f);
-  h5::create_group(f, "frames");
+        "{}: cannot create the snapshot file ({}); check that the folder exists and is writable",
+        path, h5::error_text()));
+  impl_->guarded("write the run's header", [&] {
+    const hid_t f = impl_->file.get();
+    h5::write_attr(f, "format", std::string(kSnapshotFormat));
+    h5::write_attr(f, "version", static_cast<std::int64_t>(kSnapshotVersion));
+    h5::write_attr(f, "scenario_name", info.scenario_name);
+    h5::write_attr(f, "scenario", info.scenario_text);
+    h5::write_attr(f, "tool_version",
+                   info.tool_version.empty() ? version_string() : info.tool_version);
+    if (info.silo) write_silo(f, *info.silo);
+    write_materials(f, info.materials);
+    create_history(f);
+    h5::create_group(f, "frames");
+  });
   flush();
 }
 
 SnapshotWriter::~SnapshotWriter() {
+  if (impl_->failed) return;
   try {
     flush();
+    h5::close_file(impl_->file, "close " + impl_->path);
   } catch (...) {
-    // A destructor must not throw; the last flush() error was already reported to the caller.
+    // A destructor must not throw; a failed write was already reported to the caller.
   }
 }
 
@@ -126,25 +182,8 @@ void SnapshotWriter::append_history(const HistorySample& s) {
 }
 
 void SnapshotWriter::flush() {
-  if (!impl_->file.valid()) return;
-  auto& p = impl_->pending;
-  if (p.size() > 0) {
-    auto g = h5::open_group(impl_->file.get(), "history");
-    const auto n = p.size();
-    h5::append_series(g.get(), "time_s", H5T_NATIVE_DOUBLE, p.time_s.data(), n);
-    h5::append_series(g.get(), "step", H5T_NATIVE_INT64, p.step.data(), n);
-    h5::append_series(g.get(), "mass_inside_kg", H5T_NATIVE_DOUBLE, p.mass_inside_kg.data(), n);
-    h5::append_series(g.get(), "particles_inside", H5T_NATIVE_INT64, p.particles_inside.data(), n);
-    h5::append_series(g.get(), "kinetic_energy_j", H5T_NATIVE_DOUBLE, p.kinetic_energy_j.data(), n);
-    h5::append_series(g.get(), "mechanical_ratio", H5T_NATIVE_DOUBLE, p.mechanical_ratio.data(), n);
-    h5::append_series(g.get(), "max_overlap_ratio", H5T_NATIVE_DOUBLE, p.max_overlap_ratio.data(),
-                      n);
-    h5::append_series(g.get(), "contacts", H5T_NATIVE_INT64, p.contacts.data(), n);
-    impl_->history_written += n;
-    p.clear();
-  }
-  if (H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL) < 0)
-    throw RuntimeFailure(impl_->path + ": flushing the snapshot file failed (disk full?)");
+  if (!impl_->file.valid() && !impl_->failed) return;
+  impl_->guarded("write the history and flush the file", [&] { impl_->flush_now(); });
 }
 
 void SnapshotWriter::write_frame(const Frame& frame) {
@@ -152,25 +191,27 @@ void SnapshotWriter::write_frame(const Frame& frame) {
   if (frame.position.size() != n || frame.radius.size() != n || frame.velocity.size() != n ||
       frame.angular_velocity.size() != n)
     throw RuntimeFailure("internal: frame arrays of unequal length");
-  auto frames = h5::open_group(impl_->file.get(), "frames");
   const std::string name = fmt::format("{:06d}", impl_->xdmf_frames.size());
-  auto g = h5::create_group(frames.get(), name);
-  h5::write_attr(g.get(), "time_s", frame.time_s);
-  h5::write_attr(g.get(), "step", frame.step);
-  h5::write_attr(g.get(), "discharged_mass_kg", frame.discharged_mass_kg);
-  h5::write_ints(g.get(), "id", frame.id.data(), n);
-  // std::array<double, 3> is three contiguous doubles; an empty frame (the end of a discharge)
-  // passes a null pointer with zero rows.
-  auto flat = [](const std::vector<Vec3>& v) {
-    return v.empty() ? nullptr : reinterpret_cast<const double*>(v.data());
-  };
-  h5::write_doubles(g.get(), "position", flat(frame.position), n, 3);
-  h5::write_doubles(g.get(), "radius", frame.radius.data(), n, 0);
-  h5::write_doubles(g.get(), "velocity", flat(frame.velocity), n, 3);
-  h5::write_doubles(g.get(), "angular_velocity", flat(frame.angular_velocity), n, 3);
-  g.reset();
-  frames.reset();
-  flush();
+  impl_->guarded("write frame " + name, [&] {
+    auto frames = h5::open_group(impl_->file.get(), "frames");
+    auto g = h5::create_group(frames.get(), name);
+    h5::write_attr(g.get(), "time_s", frame.time_s);
+    h5::write_attr(g.get(), "step", frame.step);
+    h5::write_attr(g.get(), "discharged_mass_kg", frame.discharged_mass_kg);
+    h5::write_ints(g.get(), "id", frame.id.data(), n);
+    // std::array<double, 3> is three contiguous doubles; an empty frame (the end of a discharge)
+    // passes a null pointer with zero rows.
+    auto flat = [](const std::vector<Vec3>& v) {
+      return v.empty() ? nullptr : reinterpret_cast<const double*>(v.data());
+    };
+    h5::write_doubles(g.get(), "position", flat(frame.position), n, 3);
+    h5::write_doubles(g.get(), "radius", frame.radius.data(), n, 0);
+    h5::write_doubles(g.get(), "velocity", flat(frame.velocity), n, 3);
+    h5::write_doubles(g.get(), "angular_velocity", flat(frame.angular_velocity), n, 3);
+    g.reset();
+    frames.reset();
+    impl_->flush_now();
+  });
   impl_->xdmf_frames.push_back({name, frame.time_s, n});
   write_xdmf(xdmf_path_for(impl_->path), impl_->path, impl_->xdmf_frames);
 }
@@ -188,22 +229,22 @@ void SnapshotWriter::truncate(std::size_t frames, std::size_t history) {
         "{}: holds {} frames and {} history samples, fewer than the checkpoint's {} and {}; it is "
         "not the run file this checkpoint belongs to (or it was replaced); rerun the scenario",
         impl_->path, x.size(), impl_->history_written, frames, history));
-  auto g = h5::open_group(impl_->file.get(), "frames");
-  for (std::size_t k = frames; k < x.size(); ++k)
-    if (H5Ldelete(g.get(), x[k].name.c_str(), H5P_DEFAULT) < 0)
-      throw RuntimeFailure(
-          fmt::format("{}: cannot drop frame {} to resume", impl_->path, x[k].name));
-  x.resize(frames);
-  g.reset();
-  auto hist = h5::open_group(impl_->file.get(), "history");
-  for (const auto& name : h5::member_names(hist.get())) {
-    h5::Handle ds(H5Dopen2(hist.get(), name.c_str(), H5P_DEFAULT));
-    hsize_t size = history;
-    if (!ds.valid() || H5Dset_extent(ds.get(), &size) < 0)
-      throw RuntimeFailure(fmt::format("{}: cannot cut history/{} to resume", impl_->path, name));
-  }
-  impl_->history_written = history;
-  hist.reset();
+  impl_->guarded("cut the run back to its checkpoint", [&] {
+    auto g = h5::open_group(impl_->file.get(), "frames");
+    for (std::size_t k = frames; k < x.size(); ++k)
+      if (H5Ldelete(g.get(), x[k].name.c_str(), H5P_DEFAULT) < 0)
+        throw RuntimeFailure(fmt::format("cannot drop frame {}: {}", x[k].name, h5::error_text()));
+    x.resize(frames);
+    g.reset();
+    auto hist = h5::open_group(impl_->file.get(), "history");
+    for (const auto& name : h5::member_names(hist.get())) {
+      h5::Handle ds(H5Dopen2(hist.get(), name.c_str(), H5P_DEFAULT));
+      hsize_t size = history;
+      if (!ds.valid() || H5Dset_extent(ds.get(), &size) < 0)
+        throw RuntimeFailure(fmt::format("cannot cut history/{}: {}", name, h5::error_text()));
+    }
+    impl_->history_written = history;
+  });
   flush();
   write_xdmf(xdmf_path_for(impl_->path), impl_->path, x);
 }

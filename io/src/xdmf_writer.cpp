@@ -55,12 +55,23 @@ void write_xdmf(const std::string& xmf_path, const std::string& h5_path,
   out += "</Grid>\n</Domain>\n</Xdmf>\n";
 
   const std::string tmp = xmf_path + ".tmp";
+  bool written = false;
   {
     std::ofstream os(tmp, std::ios::trunc);
     os << out;
-    if (!os) throw RuntimeFailure(xmf_path + ": cannot write the XDMF sidecar");
+    os.flush();
+    written = static_cast<bool>(os);
   }
-  std::filesystem::rename(tmp, xmf_path);
+  std::error_code ec;
+  if (written) std::filesystem::rename(tmp, xmf_path, ec);
+  if (!written || ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw RuntimeFailure(fmt::format(
+        "{}: cannot write the XDMF sidecar ({}); free space on the disk or write the run "
+        "elsewhere",
+        xmf_path, written ? ec.message() : std::string("the disk is full or not writable")));
+  }
 }
 
 }  // namespace silosense::io

@@ -74,9 +74,7 @@ ParticleBed::ParticleBed(const io::Frame& frame, const io::SiloGeometry& silo,
                     "finite radius and a finite floor height (check /silo in the run file)",
                     silo.radius_m, silo.floor_z_m));
   }
-  if (frame.position.empty()) {
-    problems.add(where + ": the frame has no particles; a surface needs at least one");
-  }
+  // A frame without particles (an emptied silo) is a flat surface on the floor: volume 0.
   if (frame.radius.size() != frame.position.size()) {
     problems.add(fmt::format("{}: {} positions but {} radii; every particle needs one radius",
                              where, frame.position.size(), frame.radius.size()));

@@ -8,131 +8,45 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <filesystem>
+#include <numbers>
 #include <optional>
 #include <utility>
 
 #include "silosense/io/errors.h"
+#include "silosense/io/h5_util.h"
 #include "silosense/io/version.h"
 
 namespace silosense::surface {
 namespace {
 
-// Owns one HDF5 identifier.
-class Id {
- public:
-  explicit Id(hid_t id = H5I_INVALID_HID) : id_(id) {}
-  ~Id() {
-    if (id_ >= 0) H5Idec_ref(id_);
-  }
-  Id(Id&& o) noexcept : id_(o.id_) { o.id_ = H5I_INVALID_HID; }
-  Id& operator=(Id&& o) noexcept {
-    std::swap(id_, o.id_);
-    return *this;
-  }
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
+namespace h5 = io::h5;
+using h5::Handle;
 
- private:
-  hid_t id_;
-};
-
-void quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
-void put(hid_t obj, const char* name, double v) {
-  const Id space(H5Screate(H5S_SCALAR));
-  const Id attr(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr.ok() || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0)
-    throw io::RuntimeFailure(fmt::format("surface file: cannot write attribute {}", name));
-}
-
-void put(hid_t obj, const char* name, std::int64_t v) {
-  const Id space(H5Screate(H5S_SCALAR));
-  const Id attr(H5Acreate2(obj, name, H5T_NATIVE_INT64, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr.ok() || H5Awrite(attr.get(), H5T_NATIVE_INT64, &v) < 0)
-    throw io::RuntimeFailure(fmt::format("surface file: cannot write attribute {}", name));
-}
-
-void put(hid_t obj, const char* name, const std::string& v) {
-  const Id type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), std::max<std::size_t>(1, v.size()));
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  const Id space(H5Screate(H5S_SCALAR));
-  const Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  const std::string data = v.empty() ? std::string(1, '\0') : v;
-  if (!attr.ok() || H5Awrite(attr.get(), type.get(), data.data()) < 0)
-    throw io::RuntimeFailure(fmt::format("surface file: cannot write attribute {}", name));
-}
-
-std::optional<double> get_double(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return std::nullopt;
-  const Id attr(H5Aopen(obj, name, H5P_DEFAULT));
-  double v = 0.0;
-  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0) return std::nullopt;
-  return v;
-}
-
-std::optional<std::string> get_string(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return std::nullopt;
-  const Id attr(H5Aopen(obj, name, H5P_DEFAULT));
-  const Id type(H5Aget_type(attr.get()));
-  if (H5Tget_class(type.get()) != H5T_STRING) return std::nullopt;
-  if (H5Tis_variable_str(type.get()) > 0) {
-    char* p = nullptr;
-    const Id mem(H5Tget_native_type(type.get(), H5T_DIR_ASCEND));
-    if (H5Aread(attr.get(), mem.get(), &p) < 0 || p == nullptr) return std::nullopt;
-    std::string s(p);
-    H5free_memory(p);
-    return s;
-  }
-  std::string s(H5Tget_size(type.get()), '\0');
-  if (H5Aread(attr.get(), type.get(), s.data()) < 0) return std::nullopt;
-  s.resize(std::strlen(s.c_str()));
-  return s;
-}
-
-// Names of the links in `group`, in name order.
-std::vector<std::string> members(hid_t group) {
-  std::vector<std::string> names;
-  H5G_info_t info;
-  if (H5Gget_info(group, &info) < 0) return names;
-  for (hsize_t k = 0; k < info.nlinks; ++k) {
-    const ssize_t n =
-        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
-    if (n < 0) continue;
-    std::string name(static_cast<std::size_t>(n) + 1, '\0');
-    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(),
-                       H5P_DEFAULT);
-    name.resize(static_cast<std::size_t>(n));
-    names.push_back(std::move(name));
-  }
-  return names;
-}
+// Bounds of the numbers a surface file may hold: far beyond any silo, yet catching garbage.
+constexpr double kMaxLength_m = 1e6;
+constexpr double kMaxTime_s = 1e12;
+constexpr double kMaxCells = 1e8;  // a 10000 x 10000 grid
 
 // /silo and /silo/gates/NNN with the snapshot file's attributes (docs/formats.md).
-void write_silo(hid_t root, const std::string& path, const io::SiloGeometry& silo) {
-  const Id g(H5Gcreate2(root, "silo", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  const Id gates(g.ok() ? H5Gcreate2(g.get(), "gates", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
-                        : H5I_INVALID_HID);
-  if (!gates.ok()) throw io::RuntimeFailure(fmt::format("{}: cannot create /silo", path));
-  put(g.get(), "radius_m", silo.radius_m);
-  put(g.get(), "height_m", silo.height_m);
-  put(g.get(), "floor_z_m", silo.floor_z_m);
+void write_silo(hid_t root, const io::SiloGeometry& silo) {
+  const Handle g = h5::create_group(root, "silo");
+  const Handle gates = h5::create_group(g.get(), "gates");
+  h5::write_attr(g.get(), "radius_m", silo.radius_m);
+  h5::write_attr(g.get(), "height_m", silo.height_m);
+  h5::write_attr(g.get(), "floor_z_m", silo.floor_z_m);
   for (std::size_t i = 0; i < silo.gates.size(); ++i) {
     const io::Gate& gate = silo.gates[i];
-    const std::string name = fmt::format("{:03d}", i);
-    const Id gg(H5Gcreate2(gates.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-    if (!gg.ok())
-      throw io::RuntimeFailure(fmt::format("{}: cannot create /silo/gates/{}", path, name));
-    put(gg.get(), "name", gate.name);
-    put(gg.get(), "shape", gate.shape);
-    put(gg.get(), "center_x_m", gate.center_x_m);
-    put(gg.get(), "center_y_m", gate.center_y_m);
-    put(gg.get(), "size_x_m", gate.size_x_m);
-    put(gg.get(), "size_y_m", gate.size_y_m);
-    put(gg.get(), "radius_m", gate.radius_m);
-    put(gg.get(), "open_time_s", gate.open_time_s);
+    const Handle gg = h5::create_group(gates.get(), fmt::format("{:03d}", i));
+    h5::write_attr(gg.get(), "name", gate.name);
+    h5::write_attr(gg.get(), "shape", gate.shape);
+    h5::write_attr(gg.get(), "center_x_m", gate.center_x_m);
+    h5::write_attr(gg.get(), "center_y_m", gate.center_y_m);
+    h5::write_attr(gg.get(), "size_x_m", gate.size_x_m);
+    h5::write_attr(gg.get(), "size_y_m", gate.size_y_m);
+    h5::write_attr(gg.get(), "radius_m", gate.radius_m);
+    h5::write_attr(gg.get(), "open_time_s", gate.open_time_s);
   }
 }
 
@@ -147,130 +61,241 @@ bool readable_hdf5(const std::string& path) {
 }  // namespace
 
 struct SurfaceWriter::Impl {
-  std::string path;
-  Id file;
-  Id frames;
+  std::string path;  // the surface file, renamed from `part` once complete
+  std::string part;  // PATH.part, written
+  Handle file;
+  Handle frames;
   std::size_t count = 0;
+  int exceptions_at_start = 0;
+  bool failed = false;
+  bool closed = false;
+
+  // Runs one write step; on failure drops the half-written file and throws RuntimeFailure
+  // "<path>: cannot <what> (<HDF5's reason>)".
+  template <typename F>
+  void guarded(const std::string& what, F&& step) {
+    if (failed || closed)
+      throw io::RuntimeFailure(fmt::format("{}: cannot {}: the file is {}", path, what,
+                                           failed ? "unusable after a failed write" : "closed"));
+    try {
+      step();
+    } catch (const io::RuntimeFailure& e) {
+      discard();
+      std::string reason = e.what();
+      if (reason.starts_with("cannot ")) reason.erase(0, 7);
+      throw io::RuntimeFailure(fmt::format(
+          "{}: cannot {}: {}; free space on the disk or write the surfaces elsewhere, then run "
+          "`silosense volume` again",
+          path, what, reason));
+    }
+  }
+
+  void discard() {
+    failed = true;
+    frames.reset();
+    file.reset();
+    std::error_code ignored;
+    std::filesystem::remove(part, ignored);
+  }
 };
 
 SurfaceWriter::SurfaceWriter(const std::string& path, const std::string& scenario_name,
                              const std::string& source_run,
                              const std::optional<io::SiloGeometry>& silo)
     : impl_(std::make_unique<Impl>()) {
-  quiet();
+  h5::silence_errors();
   impl_->path = path;
-  impl_->file = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
-  if (!impl_->file.ok())
+  impl_->part = path + ".part";
+  impl_->exceptions_at_start = std::uncaught_exceptions();
+  impl_->file = h5::create_file(impl_->part);
+  if (!impl_->file.valid())
     throw io::RuntimeFailure(
-        fmt::format("{}: cannot create the surface file (check the folder "
-                    "exists and is writable)",
-                    path));
-  const hid_t root = impl_->file.get();
-  put(root, "format", std::string(kSurfaceFormat));
-  put(root, "version", std::int64_t{kSurfaceVersion});
-  put(root, "tool_version", io::version_string());
-  put(root, "scenario_name", scenario_name);
-  put(root, "source_run", source_run);
-  if (silo) write_silo(root, path, *silo);
-  impl_->frames = Id(H5Gcreate2(root, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+        fmt::format("{}: cannot create the surface file ({}); check that the folder "
+                    "exists and is writable",
+                    path, h5::error_text()));
+  impl_->guarded("write the file's header", [&] {
+    const hid_t root = impl_->file.get();
+    h5::write_attr(root, "format", std::string(kSurfaceFormat));
+    h5::write_attr(root, "version", std::int64_t{kSurfaceVersion});
+    h5::write_attr(root, "tool_version", io::version_string());
+    h5::write_attr(root, "scenario_name", scenario_name);
+    h5::write_attr(root, "source_run", source_run);
+    if (silo) write_silo(root, *silo);
+    impl_->frames = h5::create_group(root, "frames");
+  });
 }
 
-SurfaceWriter::~SurfaceWriter() = default;
+SurfaceWriter::~SurfaceWriter() {
+  if (impl_->failed || impl_->closed) return;
+  // Destroyed while an exception unwinds (the command failed part-way): the file is incomplete,
+  // and is not put where a good one may be.
+  if (std::uncaught_exceptions() > impl_->exceptions_at_start) {
+    impl_->discard();
+    return;
+  }
+  try {
+    close();
+  } catch (...) {
+    // A destructor must not throw; close() removed the half-written file.
+  }
+}
+
 std::size_t SurfaceWriter::frame_count() const { return impl_->count; }
+
+void SurfaceWriter::close() {
+  if (impl_->closed) return;
+  impl_->guarded("finish the surface file", [&] {
+    impl_->frames.reset();
+    h5::close_file(impl_->file, "close the file");
+    std::error_code ec;
+    std::filesystem::rename(impl_->part, impl_->path, ec);
+    if (ec)
+      throw io::RuntimeFailure(fmt::format("cannot rename {}: {}", impl_->part, ec.message()));
+  });
+  impl_->closed = true;
+}
 
 void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) {
   const std::string name = fmt::format("{:06d}", impl_->count);
-  const Id g(H5Gcreate2(impl_->frames.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  if (!g.ok())
-    throw io::RuntimeFailure(fmt::format("{}: cannot create /frames/{}", impl_->path, name));
-  put(g.get(), "time_s", f.time_s);
-  put(g.get(), "frame_name", f.frame_name);
-  put(g.get(), "scenario_name", f.scenario_name);
-  put(g.get(), "silo_radius_m", f.silo_radius_m);
-  put(g.get(), "reference_volume_m3", f.reference_volume_m3);
-  put(g.get(), "origin_x_m", f.origin_x_m);
-  put(g.get(), "origin_y_m", f.origin_y_m);
-  put(g.get(), "spacing_m", f.spacing_m);
-  put(g.get(), "envelope_volume_m3", v.envelope_volume_m3);
-  put(g.get(), "smoothed_volume_m3", v.smoothed_volume_m3);
-  put(g.get(), "smoothing_scale_m", v.smoothing_scale_m);
-  put(g.get(), "particle_volume_m3", v.particle_volume_m3);
-  put(g.get(), "porosity", v.porosity);
-  const hsize_t dims[2] = {f.ny, f.nx};
-  const Id space(H5Screate_simple(2, dims, nullptr));
-  const Id props(H5Pcreate(H5P_DATASET_CREATE));
-  if (f.nx > 0 && f.ny > 0) {
-    H5Pset_chunk(props.get(), 2, dims);
-    H5Pset_deflate(props.get(), 4);
-  }
-  const Id ds(H5Dcreate2(g.get(), "height_m", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, props.get(),
-                         H5P_DEFAULT));
-  if (!ds.ok() ||
-      H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, f.height_m.data()) < 0)
-    throw io::RuntimeFailure(
-        fmt::format("{}: cannot write /frames/{}/height_m", impl_->path, name));
-  H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL);
+  impl_->guarded("write frame " + name, [&] {
+    const Handle g = h5::create_group(impl_->frames.get(), name);
+    h5::write_attr(g.get(), "time_s", f.time_s);
+    h5::write_attr(g.get(), "frame_name", f.frame_name);
+    h5::write_attr(g.get(), "scenario_name", f.scenario_name);
+    h5::write_attr(g.get(), "silo_radius_m", f.silo_radius_m);
+    h5::write_attr(g.get(), "reference_volume_m3", f.reference_volume_m3);
+    h5::write_attr(g.get(), "origin_x_m", f.origin_x_m);
+    h5::write_attr(g.get(), "origin_y_m", f.origin_y_m);
+    h5::write_attr(g.get(), "spacing_m", f.spacing_m);
+    h5::write_attr(g.get(), "envelope_volume_m3", v.envelope_volume_m3);
+    h5::write_attr(g.get(), "smoothed_volume_m3", v.smoothed_volume_m3);
+    h5::write_attr(g.get(), "smoothing_scale_m", v.smoothing_scale_m);
+    h5::write_attr(g.get(), "particle_volume_m3", v.particle_volume_m3);
+    h5::write_attr(g.get(), "porosity", v.porosity);
+    const hsize_t dims[2] = {f.ny, f.nx};
+    const Handle space(H5Screate_simple(2, dims, nullptr));
+    const Handle props(H5Pcreate(H5P_DATASET_CREATE));
+    if (f.nx > 0 && f.ny > 0) {
+      H5Pset_chunk(props.get(), 2, dims);
+      H5Pset_deflate(props.get(), 4);
+    }
+    const Handle ds(H5Dcreate2(g.get(), "height_m", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                               props.get(), H5P_DEFAULT));
+    if (!ds.valid() ||
+        H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, f.height_m.data()) < 0)
+      throw io::RuntimeFailure("cannot write height_m: " + h5::error_text());
+    if (H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL) < 0)
+      throw io::RuntimeFailure("cannot flush: " + h5::error_text());
+  });
   ++impl_->count;
 }
 
 bool is_surface_file(const std::string& path) {
-  quiet();
+  h5::silence_errors();
   if (!readable_hdf5(path)) return false;
-  const Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  return file.ok() && get_string(file.get(), "format") == std::string(kSurfaceFormat);
+  const Handle file = h5::open_file_readonly(path);
+  if (!file.valid()) return false;
+  try {
+    return h5::read_attr_string(file.get(), "format", path + ": /") == std::string(kSurfaceFormat);
+  } catch (const io::InputError&) {
+    return false;  // damaged: the reader of the other kind says what is wrong
+  }
 }
 
 namespace {
 
-// The file, opened read-only, once it is known to be a surface file.
-Id open_surface_file(const std::string& path) {
-  quiet();
+// The file, opened read-only, once it is known to be a surface file of a version this build
+// reads.
+Handle open_surface_file(const std::string& path) {
+  h5::silence_errors();
   if (!readable_hdf5(path))
     throw io::InputError(
         fmt::format("{}: not a readable HDF5 file; give a surface file written "
                     "by `silosense volume -o`",
                     path));
-  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const auto format = get_string(file.get(), "format");
+  Handle file = h5::open_file_readonly(path);
+  if (!file.valid())
+    throw io::InputError(
+        fmt::format("{}: not a readable HDF5 file ({}; truncated or damaged?); write it again with "
+                    "`silosense volume -o`",
+                    path, h5::error_text()));
+  const std::string root = path + ": /";
+  const auto format = h5::read_attr_string(file.get(), "format", root);
   if (format != std::string(kSurfaceFormat))
     throw io::InputError(
         fmt::format("{}: root attribute format is '{}', not '{}'; this is not a "
                     "surface file (write one with `silosense volume -o`)",
                     path, format.value_or("(missing)"), kSurfaceFormat));
+  const auto version = h5::read_attr_int(file.get(), "version", root);
+  if (!version || *version < 1 || *version > kSurfaceVersion)
+    throw io::InputError(fmt::format(
+        "{}: surface format version {} is not supported (this build reads 1 to {}); upgrade "
+        "silosense or write the file again with `silosense volume -o`",
+        path, version ? std::to_string(*version) : "missing", kSurfaceVersion));
   return file;
 }
 
-}  // namespace
+// A number attribute that must be present and lie in [lo, hi]; the problem is collected.
+double number(io::Problems& problems, hid_t obj, const char* key, const std::string& where,
+              double lo, double hi, std::optional<double> fallback = std::nullopt) {
+  std::optional<double> v;
+  try {
+    v = h5::read_attr_double(obj, key, where);
+  } catch (const io::InputError& e) {
+    problems.add(e.what());
+    return fallback.value_or(0.0);
+  }
+  if (!v) {
+    if (!fallback)
+      problems.add(
+          fmt::format("{}: attribute {} is missing; write the file again with "
+                      "`silosense volume -o`",
+                      where, key));
+    return fallback.value_or(0.0);
+  }
+  if (!std::isfinite(*v) || *v < lo || *v > hi)
+    problems.add(fmt::format(
+        "{}: attribute {} is {}, outside [{:g}, {:g}]; the file is damaged: write it again with "
+        "`silosense volume -o`",
+        where, key, *v, lo, hi));
+  return *v;
+}
 
-std::optional<io::SiloGeometry> read_surface_silo(const std::string& path) {
-  const Id file = open_surface_file(path);
-  if (H5Lexists(file.get(), "silo", H5P_DEFAULT) <= 0) return std::nullopt;
-  const Id g(H5Gopen2(file.get(), "silo", H5P_DEFAULT));
+std::optional<io::SiloGeometry> read_silo(hid_t file, const std::string& path) {
+  if (H5Lexists(file, "silo", H5P_DEFAULT) <= 0) return std::nullopt;
+  const Handle g = h5::open_group(file, "silo");
   io::Problems problems;
-  const auto need = [&](hid_t obj, const std::string& where, const char* key) {
-    const auto v = get_double(obj, key);
-    if (!v || !std::isfinite(*v))
-      problems.add(fmt::format("{}: {} lacks a finite attribute {}", path, where, key));
-    return v.value_or(0.0);
-  };
+  const std::string where = path + ": /silo";
+  if (!g.valid()) throw io::InputError(where + ": the group cannot be opened; the file is damaged");
   io::SiloGeometry silo;
-  silo.radius_m = need(g.get(), "/silo", "radius_m");
-  silo.height_m = need(g.get(), "/silo", "height_m");
-  silo.floor_z_m = need(g.get(), "/silo", "floor_z_m");
+  silo.radius_m = number(problems, g.get(), "radius_m", where, 1e-6, kMaxLength_m);
+  silo.height_m = number(problems, g.get(), "height_m", where, 1e-6, kMaxLength_m);
+  silo.floor_z_m = number(problems, g.get(), "floor_z_m", where, -kMaxLength_m, kMaxLength_m);
   if (H5Lexists(g.get(), "gates", H5P_DEFAULT) > 0) {
-    const Id gates(H5Gopen2(g.get(), "gates", H5P_DEFAULT));
-    for (const std::string& name : members(gates.get())) {
-      const std::string where = "/silo/gates/" + name;
-      const Id gg(H5Gopen2(gates.get(), name.c_str(), H5P_DEFAULT));
+    const Handle gates = h5::open_group(g.get(), "gates");
+    for (const std::string& name : h5::member_names(gates.get())) {
+      const std::string at = where + "/gates/" + name;
+      const Handle gg = h5::open_group(gates.get(), name);
+      if (!gg.valid()) {
+        problems.add(at + ": the group cannot be opened; the file is damaged");
+        continue;
+      }
       io::Gate gate;
-      gate.name = get_string(gg.get(), "name").value_or(name);
-      gate.shape = get_string(gg.get(), "shape").value_or("rectangle");
-      gate.center_x_m = need(gg.get(), where, "center_x_m");
-      gate.center_y_m = need(gg.get(), where, "center_y_m");
-      gate.size_x_m = need(gg.get(), where, "size_x_m");
-      gate.size_y_m = need(gg.get(), where, "size_y_m");
-      gate.radius_m = need(gg.get(), where, "radius_m");
-      gate.open_time_s = need(gg.get(), where, "open_time_s");
+      try {
+        gate.name = h5::read_attr_string(gg.get(), "name", at).value_or(name);
+        gate.shape = h5::read_attr_string(gg.get(), "shape", at).value_or("rectangle");
+      } catch (const io::InputError& e) {
+        problems.add(e.what());
+      }
+      if (gate.shape != "rectangle" && gate.shape != "circle")
+        problems.add(fmt::format("{}: attribute shape is '{}', not 'rectangle' or 'circle'", at,
+                                 gate.shape));
+      gate.center_x_m = number(problems, gg.get(), "center_x_m", at, -kMaxLength_m, kMaxLength_m);
+      gate.center_y_m = number(problems, gg.get(), "center_y_m", at, -kMaxLength_m, kMaxLength_m);
+      gate.size_x_m = number(problems, gg.get(), "size_x_m", at, 0.0, kMaxLength_m);
+      gate.size_y_m = number(problems, gg.get(), "size_y_m", at, 0.0, kMaxLength_m);
+      gate.radius_m = number(problems, gg.get(), "radius_m", at, 0.0, kMaxLength_m);
+      gate.open_time_s = number(problems, gg.get(), "open_time_s", at, -kMaxTime_s, kMaxTime_s);
       silo.gates.push_back(std::move(gate));
     }
   }
@@ -278,46 +303,109 @@ std::optional<io::SiloGeometry> read_surface_silo(const std::string& path) {
   return silo;
 }
 
+// Checks one frame's grid and heights against each other and the wall; problems collected.
+void check_grid(io::Problems& problems, const io::HeightField& f, const std::string& where) {
+  const double r = f.silo_radius_m, h = f.spacing_m;
+  if (!(r > 0.0) || !(h > 0.0)) return;  // already reported
+  if (h < 1e-5 * r || h > 2.0 * r) {
+    problems.add(
+        fmt::format("{}: spacing_m = {:g} does not fit a silo of radius {:g} m (between "
+                    "1e-5 and 2 radii); the file is damaged",
+                    where, h, r));
+    return;
+  }
+  // The grid covers the wall circle (the writer's grid reaches past the wall by a node or so).
+  const double x1 = f.origin_x_m + static_cast<double>(f.nx - 1) * h;
+  const double y1 = f.origin_y_m + static_cast<double>(f.ny - 1) * h;
+  if (f.origin_x_m > -r + h || f.origin_y_m > -r + h || x1 < r - h || y1 < r - h) {
+    problems.add(fmt::format(
+        "{}: the grid of dataset height_m ({} x {} nodes from origin_x_m, origin_y_m = ({:g}, "
+        "{:g}) m every spacing_m = {:g} m) does not cover the wall of radius {:g} m; the file is "
+        "damaged or silo_radius_m is wrong",
+        where, f.nx, f.ny, f.origin_x_m, f.origin_y_m, h, r));
+    return;
+  }
+  for (std::size_t j = 0; j < f.ny; ++j)
+    for (std::size_t i = 0; i < f.nx; ++i) {
+      const double v = f.at(i, j), x = f.x(i), y = f.y(j);
+      const bool inside = x * x + y * y <= r * r * (1.0 - 1e-9);
+      if ((inside && !std::isfinite(v)) || (std::isfinite(v) && std::abs(v) > kMaxLength_m) ||
+          std::isinf(v)) {
+        problems.add(fmt::format(
+            "{}: dataset height_m, node ({}, {}) at ({:g}, {:g}) m is {}; heights inside the "
+            "wall must be finite (NaN only outside it): the file is damaged",
+            where, i, j, x, y, v));
+        return;
+      }
+    }
+}
+
+}  // namespace
+
+std::optional<io::SiloGeometry> read_surface_silo(const std::string& path) {
+  const Handle file = open_surface_file(path);
+  return read_silo(file.get(), path);
+}
+
 std::vector<io::HeightField> read_surface_file(const std::string& path) {
-  const Id file = open_surface_file(path);
-  const Id frames(H5Gopen2(file.get(), "frames", H5P_DEFAULT));
-  if (!frames.ok()) throw io::InputError(fmt::format("{}: no /frames group", path));
+  const Handle file = open_surface_file(path);
+  const std::optional<io::SiloGeometry> silo = read_silo(file.get(), path);
+  const Handle frames = h5::open_group(file.get(), "frames");
+  if (!frames.valid())
+    throw io::InputError(fmt::format("{}: no /frames group; the file is damaged", path));
   std::vector<io::HeightField> out;
   io::Problems problems;
-  for (const std::string& name : members(frames.get())) {
+  for (const std::string& name : h5::member_names(frames.get())) {
     const std::string where = fmt::format("{}: /frames/{}", path, name);
-    const Id g(H5Gopen2(frames.get(), name.c_str(), H5P_DEFAULT));
+    const std::size_t before = problems.size();
+    const Handle g = h5::open_group(frames.get(), name);
+    if (!g.valid()) {
+      problems.add(where + ": the group cannot be opened; the file is damaged");
+      continue;
+    }
     io::HeightField f;
-    const auto need = [&](const char* key, double& dst) {
-      const auto v = get_double(g.get(), key);
-      if (!v) problems.add(fmt::format("{}: attribute {} is missing", where, key));
-      dst = v.value_or(0.0);
-    };
-    need("time_s", f.time_s);
-    need("silo_radius_m", f.silo_radius_m);
-    need("reference_volume_m3", f.reference_volume_m3);
-    need("origin_x_m", f.origin_x_m);
-    need("origin_y_m", f.origin_y_m);
-    need("spacing_m", f.spacing_m);
-    f.scenario_name = get_string(g.get(), "scenario_name").value_or("");
-    f.frame_name = get_string(g.get(), "frame_name").value_or(name);
-    const Id ds(H5Dopen2(g.get(), "height_m", H5P_DEFAULT));
-    const Id space(ds.ok() ? H5Dget_space(ds.get()) : H5I_INVALID_HID);
-    hsize_t dims[2] = {0, 0};
-    if (!space.ok() || H5Sget_simple_extent_ndims(space.get()) != 2) {
+    f.time_s = number(problems, g.get(), "time_s", where, -kMaxTime_s, kMaxTime_s);
+    f.silo_radius_m = number(problems, g.get(), "silo_radius_m", where, 1e-6, kMaxLength_m);
+    f.origin_x_m = number(problems, g.get(), "origin_x_m", where, -kMaxLength_m, kMaxLength_m);
+    f.origin_y_m = number(problems, g.get(), "origin_y_m", where, -kMaxLength_m, kMaxLength_m);
+    f.spacing_m = number(problems, g.get(), "spacing_m", where, 1e-9, kMaxLength_m);
+    const double wall_area = std::numbers::pi * f.silo_radius_m * f.silo_radius_m;
+    f.reference_volume_m3 = number(problems, g.get(), "reference_volume_m3", where, 0.0,
+                                   std::max(1.0, wall_area * kMaxLength_m));
+    if (silo && std::isfinite(f.silo_radius_m) &&
+        std::abs(f.silo_radius_m - silo->radius_m) > 1e-6 * silo->radius_m)
+      problems.add(fmt::format(
+          "{}: silo_radius_m = {:g} differs from /silo radius_m = {:g}; the file is damaged: "
+          "write it again with `silosense volume -o`",
+          where, f.silo_radius_m, silo->radius_m));
+    try {
+      f.scenario_name = h5::read_attr_string(g.get(), "scenario_name", where).value_or("");
+      f.frame_name = h5::read_attr_string(g.get(), "frame_name", where).value_or(name);
+    } catch (const io::InputError& e) {
+      problems.add(e.what());
+    }
+    const auto dims = h5::shape(g.get(), "height_m");
+    if (dims.size() != 2) {
       problems.add(fmt::format("{}: dataset height_m (ny x nx) is missing or not 2D", where));
       continue;
     }
-    H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+    if (dims[0] < 2 || dims[1] < 2 ||
+        static_cast<double>(dims[0]) * static_cast<double>(dims[1]) > kMaxCells) {
+      problems.add(fmt::format(
+          "{}: dataset height_m is {} x {} nodes; a grid has 2 to {:g} nodes: the file is "
+          "damaged",
+          where, dims[0], dims[1], kMaxCells));
+      continue;
+    }
     f.ny = dims[0];
     f.nx = dims[1];
-    f.height_m.resize(f.nx * f.ny);
-    if (!f.height_m.empty() &&
-        H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, f.height_m.data()) < 0)
-      problems.add(fmt::format("{}: cannot read height_m", where));
-    if (!(f.spacing_m > 0.0) || !(f.silo_radius_m > 0.0))
-      problems.add(fmt::format("{}: spacing_m = {:g} and silo_radius_m = {:g} must be positive",
-                               where, f.spacing_m, f.silo_radius_m));
+    try {
+      f.height_m = h5::read_doubles(g.get(), "height_m", where);
+    } catch (const io::InputError& e) {
+      problems.add(e.what());
+      continue;
+    }
+    if (problems.size() == before) check_grid(problems, f, where);
     out.push_back(std::move(f));
   }
   problems.throw_if_any();

@@ -65,11 +65,14 @@ def main():
     steps = sorted(dump)
 
     f = h5py.File(a.h5, "r")
-    check(f.attrs.get("format") == "silosense-snapshots", "root attr format")
-    check(int(f.attrs.get("version", -1)) == 1, "root attr version == 1")
-    for key in ("scenario", "scenario_name", "tool_version"):
-        check(isinstance(f.attrs.get(key), str), f"root attr {key} is a string")
-    check(str(f.attrs.get("tool_version", "")).startswith("silosense "), "tool_version")
+    # Strings are fixed-length (version 2): h5py returns them as bytes.
+    text = {k: f.attrs.get(k) for k in ("format", "scenario", "scenario_name", "tool_version")}
+    for key, value in text.items():
+        check(isinstance(value, bytes), f"root attr {key} is a fixed-length string")
+    text = {k: v.decode() if isinstance(v, bytes) else "" for k, v in text.items()}
+    check(text["format"] == "silosense-snapshots", "root attr format")
+    check(int(f.attrs.get("version", -1)) == 2, "root attr version == 2")
+    check(text["tool_version"].startswith("silosense "), "tool_version")
     silo = f.get("silo")
     if check(silo is not None, "/silo exists"):
         check(np.isclose(silo.attrs["radius_m"], 0.5), "/silo radius_m")

@@ -67,7 +67,7 @@ TEST(CliImport, ImportThenInspectJson) {
 
   const auto text = run_silosense("inspect " + quoted(out));
   ASSERT_EQ(text.code, 0) << text.err;
-  EXPECT_THAT(text.out, HasSubstr("silosense-snapshots, version 1"));
+  EXPECT_THAT(text.out, HasSubstr("silosense-snapshots, version 2"));
   EXPECT_THAT(text.out, HasSubstr("radius 0.5 m (diameter 1 m), height 1.5 m"));
   EXPECT_THAT(text.out, HasSubstr("frames        3"));
   EXPECT_THAT(text.out, HasSubstr("history       3 samples"));

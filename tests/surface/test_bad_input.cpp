@@ -30,8 +30,9 @@ io::Frame two_particles() {
   return f;
 }
 
-TEST(BadInput, EmptyFrame) {
-  EXPECT_THAT(input_error(io::Frame{}, test::silo(1.0)), HasSubstr("has no particles"));
+// An emptied silo is no bad input: its surface is the floor and its volume 0.
+TEST(BadInput, EmptyFrameIsAnEmptySilo) {
+  EXPECT_EQ(input_error(io::Frame{}, test::silo(1.0)), "(no InputError)");
 }
 
 TEST(BadInput, NonFinitePosition) {

@@ -13,7 +13,8 @@ namespace silosense::io {
 using Vec3 = std::array<double, 3>;
 
 inline constexpr const char* kSnapshotFormat = "silosense-snapshots";
-inline constexpr int kSnapshotVersion = 1;
+// Version 2: strings are fixed-length (version 1 wrote variable-length ones, still read).
+inline constexpr int kSnapshotVersion = 2;
 
 // An opening in the silo floor. Coordinates are in the silo frame: axis at x = y = 0, floor at
 // z = floor_z_m.

@@ -41,7 +41,10 @@ class SnapshotWriter {
 
 class SnapshotReader {
  public:
-  // Opens and validates the file's root attributes; InputError naming the file otherwise.
+  // Opens the file read-only and without HDF5's lock (a run still being written is read at its
+  // last flushed frame, a frame cut off mid-write skipped) and validates its root attributes,
+  // /silo, /material and each frame's attributes; InputError naming the file, the object and
+  // the attribute otherwise. Reads format versions 1 and 2.
   explicit SnapshotReader(const std::string& path);
   ~SnapshotReader();
   SnapshotReader(const SnapshotReader&) = delete;
@@ -50,12 +53,16 @@ class SnapshotReader {
   const RunInfo& info() const;
   const std::vector<FrameMeta>& frames() const;
   std::size_t frame_count() const { return frames().size(); }
-  // Reads and validates frame `index` (shapes, finite values, positive radii).
+  // Reads and validates frame `index` (shapes; finite positions and velocities within bounds;
+  // radii positive and at most the silo radius); InputError naming the file, frame and dataset.
   Frame frame(std::size_t index) const;
+  // The time series; InputError naming the dataset and row for a non-finite time, an infinite
+  // value (NaN means unknown: imported runs) or a negative step or count.
   std::vector<HistorySample> history() const;
   const std::string& path() const;
 
  private:
+  void open(const std::string& path);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
