@@ -192,11 +192,12 @@ void SnapshotReader::open(const std::string& path) {
       MaterialRecord m{name, {}};
       for (const auto& key : h5::attr_names(mg.get())) {
         const auto v = h5::read_attr_double(mg.get(), key, where);
-        if (v && !std::isfinite(*v))
+        // An infinite stiffness is a rigid wall; NaN is damage.
+        if (v && std::isnan(*v))
           throw InputError(fmt::format(
-              "{}: attribute '{}' is {}; material properties must be finite: the file is "
+              "{}: attribute '{}' is NaN; material properties must be numbers: the file is "
               "damaged",
-              where, key, *v));
+              where, key));
         if (v) m.properties.emplace_back(key, *v);
       }
       impl_->info.materials.push_back(std::move(m));

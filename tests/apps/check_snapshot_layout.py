@@ -149,7 +149,7 @@ def main():
     # inspect --json: one valid object with the same numbers.
     with open(a.json) as js:
         info = json.load(js)
-    check(info["format"] == "silosense-snapshots" and info["version"] == 1, "json format")
+    check(info["format"] == "silosense-snapshots" and info["version"] == 2, "json format")
     check(info["frame_count"] == len(steps) and len(info["frames"]) == len(steps), "json count")
     check(info["history_length"] == len(steps), "json history_length")
     check(info["silo"]["radius_m"] == 0.5, "json silo radius")

@@ -10,3 +10,10 @@ silosense_test(io_checkpoint_file_test SOURCES test_checkpoint_file.cpp
 if(TARGET io_checkpoint_file_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   target_include_directories(io_checkpoint_file_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 endif()
+# The snapshot file's guards (fixed-length strings, version 1 files, value checks, a failed
+# write); version 1 files are made through the HDF5 C API.
+silosense_test(io_snapshot_guards_test SOURCES test_snapshot_guards.cpp
+               LIBS silosense::io ${HDF5_C_LIBRARIES} LABEL unit)
+if(TARGET io_snapshot_guards_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  target_include_directories(io_snapshot_guards_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+endif()

@@ -24,7 +24,8 @@ void h5py_edit(const std::string& dir, const std::string& file, const std::strin
   const std::string script = (fs::path(dir) / "edit_h5.py").string();
   put_text(script,
            "import h5py, numpy as np\nnan = float('nan')\ninf = float('inf')\n"
-           "f = h5py.File('" + file + "', 'r+')\n" + body + "\nf.close()\n");
+           "f = h5py.File('" +
+               file + "', 'r+')\n" + body + "\nf.close()\n");
   const std::string cmd = fmt::format("cd {} && {} edit_h5.py 2>&1", quoted(dir), SILOSENSE_PYTHON);
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "h5py edit failed:\n" << body;
@@ -81,9 +82,9 @@ Case full_disk(const std::string& name, std::vector<std::string> fixtures, std::
     const int status = std::system(cmd.c_str());
     const std::string err = file_text((fs::path(dir) / "disk_err.txt").string());
     ASSERT_TRUE(WIFEXITED(status)) << "silosense " << args << " did not exit\n" << err;
-    EXPECT_EQ(WEXITSTATUS(status), 1) << "silosense " << args << " (file size limit " << kib
-                                      << " KiB)\n"
-                                      << err;
+    EXPECT_EQ(WEXITSTATUS(status), 1)
+        << "silosense " << args << " (file size limit " << kib << " KiB)\n"
+        << err;
     for (const char* crash : {"AddressSanitizer", "runtime error:", "terminate called",
                               "Segmentation fault", "HDF5-DIAG", "core dumped"})
       EXPECT_EQ(err.find(crash), std::string::npos) << crash << "\n" << err;
@@ -164,9 +165,8 @@ void snapshot_value_cases(std::vector<Case>& v) {
   silo_attr("silent_snapshot_material_nan", "material/grain", "friction", "nan", "inspect");
 
   // Per-particle datasets: one bad value in frame 000001, particle 3.
-  const auto dataset = [&](const std::string& name, const std::string& ds,
-                           const std::string& index, const std::string& value,
-                           const std::string& command) {
+  const auto dataset = [&](const std::string& name, const std::string& ds, const std::string& index,
+                           const std::string& value, const std::string& command) {
     v.push_back({.name = name,
                  .fixtures = {"tiny.h5"},
                  .setup = edit("tiny.h5", "d = f['frames/000001/" + ds + "']\na = d[()]\na" +
@@ -208,8 +208,8 @@ void snapshot_value_cases(std::vector<Case>& v) {
               "g = f['frames/000001']\na = g['position'][:, :2]\ndel g['position']\n"
               "g['position'] = a",
               {"tiny.h5", "frame 000001", "'position'", "expected"});
-  restructure("strict_snapshot_radius_missing_mid_run",
-              "del f['frames/000001/radius']", {"tiny.h5", "frame 000001", "'radius'"});
+  restructure("strict_snapshot_radius_missing_mid_run", "del f['frames/000001/radius']",
+              {"tiny.h5", "frame 000001", "'radius'"});
   restructure("strict_snapshot_id_is_float",
               "g = f['frames/000001']\na = g['id'][()].astype('f8')\ndel g['id']\ng['id'] = a",
               {"tiny.h5", "frame 000001", "'id'", "not integer"});
@@ -230,8 +230,8 @@ void snapshot_value_cases(std::vector<Case>& v) {
   // History: times must be finite, counts not negative; NaN means unknown (imported runs).
   const auto history = [&](const std::string& name, const std::string& column,
                            const std::string& value, std::vector<std::string> message) {
-    restructure(name, "d = f['history/" + column + "']\na = d[()]\na[2] = " + value +
-                          "\nd[...] = a",
+    restructure(name,
+                "d = f['history/" + column + "']\na = d[()]\na[2] = " + value + "\nd[...] = a",
                 message);
   };
   history("silent_snapshot_history_time_nan", "time_s", "nan",
@@ -298,24 +298,21 @@ void old_format_cases(std::vector<Case>& v) {
 
 // Truncated and byte-flipped files: a clear refusal (exit 2), never a crash.
 void damaged_bytes_cases(std::vector<Case>& v) {
-  for (const auto& [label, keep] :
-       {std::pair{"10_bytes", 10.0}, std::pair{"1_kib", 1024.0}, std::pair{"half", 0.5},
-        std::pair{"90_percent", 0.9}}) {
+  for (const auto& [label, keep] : {std::pair{"10_bytes", 10.0}, std::pair{"1_kib", 1024.0},
+                                    std::pair{"half", 0.5}, std::pair{"90_percent", 0.9}}) {
     v.push_back({.name = fmt::format("crash_inspect_run_truncated_{}", label),
                  .fixtures = {"tiny.h5"},
                  .setup = [k = keep](const std::string& dir) { truncate_to(dir + "/tiny.h5", k); },
                  .args = "inspect tiny.h5",
                  .exit_code = 2,
                  .message = {"tiny.h5"}});
-    v.push_back({.name = fmt::format("crash_inspect_surfaces_truncated_{}", label),
-                 .fixtures = {"tiny.surfaces.h5"},
-                 .setup =
-                     [k = keep](const std::string& dir) {
-                       truncate_to(dir + "/tiny.surfaces.h5", k);
-                     },
-                 .args = "inspect tiny.surfaces.h5",
-                 .exit_code = 2,
-                 .message = {"tiny.surfaces.h5"}});
+    v.push_back(
+        {.name = fmt::format("crash_inspect_surfaces_truncated_{}", label),
+         .fixtures = {"tiny.surfaces.h5"},
+         .setup = [k = keep](const std::string& dir) { truncate_to(dir + "/tiny.surfaces.h5", k); },
+         .args = "inspect tiny.surfaces.h5",
+         .exit_code = 2,
+         .message = {"tiny.surfaces.h5"}});
   }
   v.push_back({.name = "crash_volume_run_truncated_half",
                .fixtures = {"tiny.h5"},
@@ -376,8 +373,8 @@ void damaged_bytes_cases(std::vector<Case>& v) {
 // file, the frame and the attribute or dataset.
 void surface_cases(std::vector<Case>& v) {
   const auto surf = [&](const std::string& name, const std::string& body,
-                        std::vector<std::string> message, const std::string& command =
-                                                              "inspect tiny.surfaces.h5") {
+                        std::vector<std::string> message,
+                        const std::string& command = "inspect tiny.surfaces.h5") {
     v.push_back({.name = name,
                  .fixtures = {"tiny.surfaces.h5"},
                  .setup = edit("tiny.surfaces.h5", body),
@@ -426,8 +423,7 @@ void surface_cases(std::vector<Case>& v) {
   heights("silent_optimize_surface_height_nan", "nan",
           "optimize tiny.surfaces.h5 --validate none --sensors 1 -o l.json");
   const auto grid = [&](const std::string& name, const std::string& shape) {
-    surf(name,
-         "g = f['frames/000001']\ndel g['height_m']\ng['height_m'] = np.zeros(" + shape + ")",
+    surf(name, "g = f['frames/000001']\ndel g['height_m']\ng['height_m'] = np.zeros(" + shape + ")",
          {"tiny.surfaces.h5", "/frames/000001", "height_m"});
   };
   grid("silent_surface_grid_one_node", "(1, 1)");
@@ -442,8 +438,7 @@ void surface_cases(std::vector<Case>& v) {
        {"tiny.surfaces.h5", "/silo/gates/000", "size_y_m"});
   surf("strict_surface_version_future", "f.attrs['version'] = np.int64(7)",
        {"tiny.surfaces.h5", "version 7", "not supported"});
-  surf("strict_surface_format_number", "f.attrs['format'] = 1.0",
-       {"tiny.surfaces.h5", "'format'"});
+  surf("strict_surface_format_number", "f.attrs['format'] = 1.0", {"tiny.surfaces.h5", "'format'"});
 }
 
 // An emptied silo: a frame without particles is a surface on the floor with volume 0.
@@ -479,9 +474,8 @@ void empty_frame_cases(std::vector<Case>& v) {
                .setup =
                    [empty_last](const std::string& dir) {
                      h5py_edit(dir, "tiny.h5", empty_last);
-                     const RunResult r = run_silosense(
-                         fmt::format("volume {} -o {}", quoted(dir + "/tiny.h5"),
-                                     quoted(dir + "/s.h5")));
+                     const RunResult r = run_silosense(fmt::format(
+                         "volume {} -o {}", quoted(dir + "/tiny.h5"), quoted(dir + "/s.h5")));
                      ASSERT_EQ(r.code, 0) << r.err;
                    },
                .args = "optimize s.h5 --validate none --sensors 1 -o l.json",
@@ -518,7 +512,9 @@ void full_disk_cases(std::vector<Case>& v) {
 
 // Values the readers must keep accepting.
 void good_cases(std::vector<Case>& v) {
-  v.push_back({.name = "ok_inspect_run", .fixtures = {"tiny.h5"}, .args = "inspect tiny.h5",
+  v.push_back({.name = "ok_inspect_run",
+               .fixtures = {"tiny.h5"},
+               .args = "inspect tiny.h5",
                .exit_code = 0});
   v.push_back({.name = "ok_inspect_surfaces",
                .fixtures = {"tiny.surfaces.h5"},
@@ -542,8 +538,9 @@ void good_cases(std::vector<Case>& v) {
   // A good surface file is kept when volume fails part-way (here: a damaged frame).
   v.push_back({.name = "loss_volume_failure_keeps_old_output",
                .fixtures = {"tiny.h5", "tiny.surfaces.h5"},
-               .setup = edit("tiny.h5", "d = f['frames/000002/radius']\na = d[()]\na[0] = nan\n"
-                                        "d[...] = a"),
+               .setup = edit("tiny.h5",
+                             "d = f['frames/000002/radius']\na = d[()]\na[0] = nan\n"
+                             "d[...] = a"),
                .args = "volume tiny.h5 -o tiny.surfaces.h5",
                .exit_code = 2,
                .message = {"tiny.h5", "frame 000002", "'radius'"},
@@ -579,8 +576,8 @@ TEST(Hdf5Live, InspectAndVolumeReadARunBeingWritten) {
   if (pid == 0) {
     freopen("/dev/null", "w", stdout);
     freopen("/dev/null", "w", stderr);
-    execl(kSilosense, kSilosense, "simulate", (dir + "/tiny.toml").c_str(), "-o", run.c_str(),
-          "-q", "--threads", "1", static_cast<char*>(nullptr));
+    execl(kSilosense, kSilosense, "simulate", (dir + "/tiny.toml").c_str(), "-o", run.c_str(), "-q",
+          "--threads", "1", static_cast<char*>(nullptr));
     _exit(127);
   }
   ASSERT_GT(pid, 0);
