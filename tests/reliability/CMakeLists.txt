@@ -2,8 +2,8 @@
 # silosense binary; each case a ctest test named Reliability/AREA.Case/NAME.
 silosense_test(reliability_matrix_test
                SOURCES matrix.cpp cases_outputs.cpp cases_checkpoint.cpp cases_text.cpp
-                       cases_cli.cpp
-               LIBS fmt::fmt LABEL unit)
+                       cases_cli.cpp cases_hdf5.cpp
+               LIBS fmt::fmt nlohmann_json::nlohmann_json LABEL unit)
 if(TARGET reliability_matrix_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(reliability_matrix_test silosense)
   # cases_checkpoint.cpp edits the tool version a checkpoint names.
