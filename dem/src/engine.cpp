@@ -254,6 +254,28 @@ Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
   // eq. 6.2.13) with b doubled (amplification-matrix eigenvalues; see docs/dem_engine.md). With
   // b = 0.6 that is 0.36 of the undamped bound; without it dense, heavily damped beds go unstable
   // grain by grain (thesis model 1 tripped the overlap guard while settling).
+  if (!std::isfinite(k_max)) {
+    // A grain with an infinite spring has no stable step: the step would be 0 and the run
+    // endless. Only walls may be rigid.
+    for (auto a : used_materials) {
+      const Material& m = s.materials[static_cast<std::size_t>(a)];
+      for (const auto& [key, value] : {std::pair<const char*, double>{"kn", m.kn},
+                                       {"ks", m.ks},
+                                       {"young_modulus", m.young_modulus}}) {
+        // 1e150: the series rule k1 k2 / (k1 + k2) overflows above about 1e154.
+        if (!(value < 1e150))
+          problems.add(fmt::format(
+              "material.{}.{} = {:g}: a grain cannot be rigid (its stable time step would be 0); "
+              "give a finite stiffness (inf is for walls only)",
+              m.name, key, value));
+      }
+    }
+    if (problems.empty())
+      problems.add(
+          "the stiffest contact of the run is infinite; give finite kn, ks and "
+          "young_modulus to the grains' materials");
+    problems.throw_if_any();
+  }
   const double beta = max_damping_ratio(s.materials, used_materials, wall_materials,
                                         spec.run.contact_model, spec.run.model_options);
   const double damping_factor = std::sqrt(1.0 + 4.0 * beta * beta) - 2.0 * beta;
@@ -276,6 +298,14 @@ Engine::Engine(const SystemSpec& spec) : impl_(std::make_unique<Impl>()) {
           "run.time_step_s = \"auto\" needs at least one particle with a stiff material; "
           "give run.time_step_s as a number");
     }
+  }
+  if (std::isfinite(s.dt) && s.dt > 0.0 && s.dt < kMinTimeStep) {
+    problems.add(fmt::format(
+        "the time step {:.3g} s is below the floor of {:.3g} s (stable step sqrt(m_min / k_max) "
+        "= {:.3g} s with m_min = {:.3g} kg, k_max = {:.3g} N/m): such a run takes forever; lower "
+        "the materials' kn / ks / young_modulus, raise their density or the smallest radius, or "
+        "give a larger run.time_step_s",
+        s.dt, kMinTimeStep, s.dt_critical, m_min, k_max));
   }
   problems.throw_if_any();
 
@@ -402,6 +432,9 @@ void Engine::step() {
   s.time = static_cast<double>(s.step) * dt;
   if (advance_walls(s)) rebuild = true;
 
+  // A non-finite position would size the cell grid from NaN: fail with the guard's message
+  // (which names the time step) before the lists are built.
+  if (!std::isfinite(moved)) check_guards();
   if (rebuild || moved > 0.25 * s.skin * s.skin) impl_->rebuild();
   // Forces, then the closing half kick of each particle inside the same pass.
   auto kick = [&](auto damp) {

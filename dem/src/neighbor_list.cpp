@@ -38,7 +38,10 @@ CellGrid make_grid(const ParticleStore& p, double min_cell) {
   // millions of empty cells.
   const double cap = 2.0 * static_cast<double>(n) + 64.0;
   for (;;) {
-    for (int d = 0; d < 3; ++d) g.dims[d] = static_cast<long>(extent[d] / g.cell) + 1;
+    // Capped before the cast: a grain flung far away (the escape guard runs every
+    // guard_every_steps) must not make the conversion overflow.
+    for (int d = 0; d < 3; ++d)
+      g.dims[d] = static_cast<long>(std::min(extent[d] / g.cell, 1e15)) + 1;
     if (static_cast<double>(g.dims[0]) * static_cast<double>(g.dims[1]) *
             static_cast<double>(g.dims[2]) <=
         cap)

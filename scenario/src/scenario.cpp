@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
+#include "run_limits.h"
 #include "silosense/dem/engine.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/io/version.h"
@@ -16,6 +18,27 @@ using io::Range;
 
 namespace {
 dem::Vec3 to_vec(const io::Vec3& v) { return dem::Vec3(v[0], v[1], v[2]); }
+
+constexpr double kMaxDensity = 1e5;       // kg/m3
+constexpr double kMaxCoordinate = 1e6;    // m: positions and wall geometry
+constexpr double kMaxSpeed = 1e4;         // m/s
+constexpr double kMaxAngularSpeed = 1e7;  // rad/s
+
+// A vector key whose components must stay within +-limit (a point a million kilometres away
+// makes the cell grid and the domain meaningless).
+std::optional<dem::Vec3> bounded_vec3(io::TableReader& t, std::string_view key, double limit,
+                                      const char* unit) {
+  auto v = t.vec3(key);
+  if (!v) return std::nullopt;
+  const dem::Vec3 out = to_vec(*v);
+  if (out.cwiseAbs().maxCoeff() > limit) {
+    t.problem(key, fmt::format("[{:g}, {:g}, {:g}] is out of range: each component must be in "
+                               "[-{:g}, {:g}] {}",
+                               out.x(), out.y(), out.z(), limit, limit, unit));
+    return std::nullopt;
+  }
+  return out;
+}
 }  // namespace
 
 dem::RunSettings read_run_settings(io::TableReader& root) {
@@ -34,8 +57,9 @@ dem::RunSettings read_run_settings(io::TableReader& root) {
   r.contact_model = run->choice("contact_model", r.contact_model, dem::contact_model_names());
   r.model_options.normal_tension = run->boolean("normal_tension", false);
   r.local_damping = run->number("local_damping", 0.0, Range::half_open(0.0, 1.0));
+  // A skin of many radii puts every grain in every other's list: memory and time grow as N^2.
   r.neighbor_skin_ratio =
-      run->number("neighbor_skin_ratio", r.neighbor_skin_ratio, Range::positive());
+      run->number("neighbor_skin_ratio", r.neighbor_skin_ratio, Range{0.0, 5.0, true, false});
   r.resort_every_rebuilds =
       static_cast<int>(run->integer("resort_every_rebuilds", r.resort_every_rebuilds, 0, 1 << 20));
   r.max_overlap_ratio =
@@ -43,6 +67,8 @@ dem::RunSettings read_run_settings(io::TableReader& root) {
   r.energy_growth_limit =
       run->number("energy_growth_limit", r.energy_growth_limit, Range::positive());
   r.guard_every_steps = static_cast<int>(run->integer("guard_every_steps", 100, 1, 1 << 30));
+  r.max_particle_steps =
+      run->number("max_particle_steps", r.max_particle_steps, Range::positive(), "particle-steps");
   if (auto lo = run->vec3("domain_min")) r.domain_min = to_vec(*lo);
   if (auto hi = run->vec3("domain_max")) r.domain_max = to_vec(*hi);
   run->finish();
@@ -54,7 +80,8 @@ std::vector<dem::Material> read_materials(io::TableReader& root) {
   for (auto& [name, t] : root.named_tables("material")) {
     dem::Material m;
     m.name = name;
-    m.density = t.number("density", 0.0, Range::non_negative(), "kg/m3");
+    // The densest solid (osmium) is 22,600 kg/m3; far above, the masses overflow.
+    m.density = t.number("density", 0.0, Range::closed(0.0, kMaxDensity), "kg/m3");
     m.kn = t.number("kn", 0.0, Range::positive_or_infinite(), "N/m");
     m.ks = t.number("ks", 0.0, Range::positive_or_infinite(), "N/m");
     m.friction = t.number("friction", 0.0, Range::non_negative());
@@ -77,13 +104,14 @@ std::vector<dem::ParticleSpec> read_particles(io::TableReader& root) {
   std::vector<dem::ParticleSpec> out;
   for (auto& t : root.array_of_tables("particle")) {
     dem::ParticleSpec p;
-    if (auto x = t.vec3("position"))
-      p.position = to_vec(*x);
+    if (auto x = bounded_vec3(t, "position", kMaxCoordinate, "m"))
+      p.position = *x;
     else if (!t.has("position"))
       t.problem("position", "missing; give [x, y, z] in metres");
-    if (auto v = t.vec3("velocity")) p.velocity = to_vec(*v);
-    if (auto w = t.vec3("angular_velocity")) p.angular_velocity = to_vec(*w);
-    p.radius = t.required_number("radius", Range::positive(), "m", 1.0);
+    if (auto v = bounded_vec3(t, "velocity", kMaxSpeed, "m/s")) p.velocity = *v;
+    if (auto w = bounded_vec3(t, "angular_velocity", kMaxAngularSpeed, "rad/s"))
+      p.angular_velocity = *w;
+    p.radius = t.required_number("radius", Range{0.0, kMaxCoordinate, true, false}, "m", 1.0);
     p.material = t.string("material", "");
     if (p.material.empty()) t.problem("material", "missing; name a [material.NAME] table");
     p.id = t.integer("id", -1, -1, std::numeric_limits<std::int64_t>::max());
@@ -104,23 +132,31 @@ std::vector<dem::WallSpec> read_walls(io::TableReader& root) {
     const auto type = t.choice("type", "plane", {"plane", "polygon", "cylinder"});
     if (type == "plane") {
       dem::PlaneWall g;
-      if (auto p = t.vec3("point")) g.point = to_vec(*p);
+      if (auto p = bounded_vec3(t, "point", kMaxCoordinate, "m")) g.point = *p;
       if (auto n = t.vec3("normal")) g.normal = to_vec(*n);
       w.geometry = g;
     } else if (type == "polygon") {
       dem::PolygonWall g;
-      if (auto v = t.vec3_list("vertices"))
+      if (auto v = t.vec3_list("vertices")) {
         for (const auto& p : *v) g.vertices.push_back(to_vec(p));
-      else if (!t.has("vertices"))
+        for (const auto& p : g.vertices)
+          if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+            t.problem("vertices", fmt::format("a vertex lies beyond {:g} m of the origin; bring "
+                                              "it within [-{:g}, {:g}] m",
+                                              kMaxCoordinate, kMaxCoordinate, kMaxCoordinate));
+            break;
+          }
+      } else if (!t.has("vertices"))
         t.problem("vertices", "missing; give [[x, y, z], ...] of a planar convex polygon");
       w.geometry = g;
     } else {
       dem::CylinderWall g;
-      g.center_x = t.number("center_x", 0.0, Range::any(), "m");
-      g.center_y = t.number("center_y", 0.0, Range::any(), "m");
-      g.radius = t.required_number("radius", Range::positive(), "m", 1.0);
-      g.z_min = t.required_number("z_min", Range::any(), "m");
-      g.z_max = t.required_number("z_max", Range::any(), "m", 1.0);
+      const Range coordinate = Range::closed(-kMaxCoordinate, kMaxCoordinate);
+      g.center_x = t.number("center_x", 0.0, coordinate, "m");
+      g.center_y = t.number("center_y", 0.0, coordinate, "m");
+      g.radius = t.required_number("radius", Range{0.0, kMaxCoordinate, true, false}, "m", 1.0);
+      g.z_min = t.required_number("z_min", coordinate, "m");
+      g.z_max = t.required_number("z_max", coordinate, "m", 1.0);
       w.geometry = g;
     }
     t.finish();
@@ -151,7 +187,23 @@ Scenario parse_scenario(const std::string& text, const std::string& path) {
   problems.throw_if_any();
   // Material references, ranges per model and the time step are checked by the engine; build
   // one now so that a bad scenario fails before any file is written.
-  dem::Engine check(s.system);
+  const dem::Engine check(s.system);
+  // Bounded running time and output: the steps the run takes and the frames it writes.
+  const double n = static_cast<double>(s.system.particles.size());
+  const double steps = s.system.run.duration_s / check.time_step_s();
+  check_particle_memory(problems, n, fmt::format("the {} [[particle]] entries", n));
+  check_run_cost(problems, n, steps, check.time_step_s(), s.system.run.max_particle_steps,
+                 fmt::format("run.duration_s = {:g} s", s.system.run.duration_s),
+                 "run.time_step_s, or for \"auto\" the stable step of the materials' kn / "
+                 "young_modulus, density and the smallest particle radius");
+  const double every = s.system.run.output_every_s;
+  if (every > 0.0 && std::min(steps, s.system.run.duration_s / every) > kMaxFrames)
+    problems.add(fmt::format(
+        "{}: run.output_every_s = {:g} s writes {:.3g} frames over run.duration_s = {:g} s, "
+        "above {:g}; raise run.output_every_s",
+        path, every, std::min(steps, s.system.run.duration_s / every), s.system.run.duration_s,
+        kMaxFrames));
+  problems.throw_if_any();
   return s;
 }
 

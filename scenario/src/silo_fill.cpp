@@ -18,7 +18,11 @@ double mean_sphere_volume(double a, double b) {
 
 std::size_t grains_for_fill(double R, double h, double porosity, double rmin, double rmax) {
   const double solid = (1.0 - porosity) * std::numbers::pi * R * R * h;
-  return static_cast<std::size_t>(std::llround(solid / mean_sphere_volume(rmin, rmax)));
+  const double n = solid / mean_sphere_volume(rmin, rmax);
+  // Saturated rather than overflowed: the count is checked against memory before any use
+  // (check_silo_limits), and a message may still print it.
+  if (!(n < 1e18)) return static_cast<std::size_t>(1e18);
+  return static_cast<std::size_t>(std::llround(n));
 }
 
 namespace {

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
+#include "run_limits.h"
+#include "silo_fill.h"
 #include "silosense/scenario/scenario.h"
 #include "silosense/scenario/triaxial.h"
 
@@ -26,6 +29,52 @@ void check_material_name(io::TableReader& t, const char* key, const std::string&
   t.problem(key,
             fmt::format("material \"{}\" is not defined; define [material.{}] or use one of: {}",
                         name, name, fmt::join(names, ", ")));
+}
+
+// Runaway guards before the sample is built: the grain count against memory, the time step
+// of the materials and the simulated time of consolidation and loading at that step.
+void check_triaxial_limits(const TriaxialScenario& s, const std::string& path) {
+  io::Problems problems;
+  const TriaxialSampleSpec& m = s.sample;
+  const double R = 0.5 * m.diameter_m;
+  const double solid = (1.0 - m.porosity) * std::numbers::pi * R * R * m.height_m;
+  const double mean_volume = mean_sphere_volume(m.radius_min_m, m.radius_max_m);
+  const bool given = m.particles > 0;
+  const double n = given ? static_cast<double>(m.particles) : solid / mean_volume;
+  const std::string count_keys =
+      given ? std::string("triaxial.particles")
+            : std::string(
+                  "triaxial.particles = 0 (auto) with triaxial.radius_min / "
+                  "radius_max, height, diameter and porosity");
+  if (!given && !(n <= kMaxGrains))
+    problems.add(
+        fmt::format("{}: the sample would need {:.4g} grains ({}), above the limit of "
+                    "{:.0f}; raise triaxial.radius_min / radius_max or shrink the sample",
+                    path, n, count_keys, kMaxGrains));
+  else
+    check_particle_memory(problems, n, fmt::format("{}: {}", path, count_keys));
+  problems.throw_if_any();
+  const double scale = given ? std::cbrt(solid / (n * mean_volume)) : 1.0;
+  const double dt = probe_time_step(
+      s.system, m.material, m.wall_material, scale * m.radius_min_m, scale * m.radius_max_m,
+      fmt::format("{}: the grains of triaxial.material = \"{}\" against "
+                  "triaxial.wall_material = \"{}\"",
+                  path, m.material, m.wall_material));
+  const TriaxialLoading& l = s.loading;
+  double strain = 0.0, at = 0.0;
+  for (double target : l.strain_path) {
+    strain += std::abs(target - at);
+    at = target;
+  }
+  const double simulated = l.consolidation_max_time_s + strain / l.strain_rate_per_s;
+  check_run_cost(problems, n, simulated / dt, dt, s.system.run.max_particle_steps,
+                 fmt::format("{}: triaxial.consolidation_max_time = {:g} s and the strain path "
+                             "at triaxial.strain_rate = {:g} /s, {:g} s",
+                             path, l.consolidation_max_time_s, l.strain_rate_per_s, simulated),
+                 fmt::format("run.time_step_s, or for \"auto\" material.{}.kn / ks and density "
+                             "and triaxial.radius_min",
+                             m.material));
+  problems.throw_if_any();
 }
 
 }  // namespace
@@ -113,6 +162,7 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
   }
   root.finish();
   problems.throw_if_any();
+  check_triaxial_limits(s, path);
   return s;
 }
 

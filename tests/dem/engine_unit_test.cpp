@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "dem_test_util.h"
 #include "silosense/io/errors.h"
 
@@ -46,6 +48,49 @@ TEST(EngineInput, TimeStepAboveStableIsAnInputErrorNamingBoth) {
   const std::string text = input_error_text(spec);
   EXPECT_THAT(text, HasSubstr("run.time_step_s = 0.001 s"));
   EXPECT_THAT(text, HasSubstr(fmt::format("{:.6g} s", stable)));
+}
+
+// A rigid grain has a stable step of 0: the run would never end (it did before this check).
+TEST(EngineInput, RigidGrainIsRefusedNamingTheKey) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.materials.front().kn = std::numeric_limits<double>::infinity();
+  const std::string text = input_error_text(spec);
+  EXPECT_THAT(text, HasSubstr("material.m.kn = inf"));
+  EXPECT_THAT(text, HasSubstr("a grain cannot be rigid"));
+  // A rigid wall with a soft grain is fine: the series rule gives the grain's spring.
+  SystemSpec wall = one_sphere_on_floor();
+  wall.materials.push_back(linear_material("rigid", std::numeric_limits<double>::infinity(), 0.3));
+  wall.walls.front().material = "rigid";
+  EXPECT_EQ(input_error_text(wall), "");
+}
+
+TEST(EngineInput, TimeStepBelowTheFloorIsRefused) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.materials.front().kn = 1e300;
+  spec.materials.front().ks = 1e300;
+  const std::string text = input_error_text(spec);
+  EXPECT_THAT(text, HasSubstr("below the floor"));
+  EXPECT_THAT(text, HasSubstr("run.time_step_s"));
+  spec = one_sphere_on_floor();
+  spec.run.time_step_s = 1e-12;
+  EXPECT_THAT(input_error_text(spec), HasSubstr("below the floor"));
+}
+
+// A grain flung so far in one step that its displacement overflows is caught at that step, by
+// the guards' message, before the lists are rebuilt from it (guards otherwise every 2^20 steps).
+TEST(Guards, FarFlungGrainStopsBeforeTheRebuild) {
+  SystemSpec spec = one_sphere_on_floor();
+  spec.run.guard_every_steps = 1 << 20;
+  spec.run.time_step_s = 1e-5;
+  spec.particles.front().velocity = Vec3(0, 0, 1e300);
+  Engine e(spec);
+  try {
+    for (int k = 0; k < 10; ++k) e.step();
+    FAIL() << "no guard tripped";
+  } catch (const io::RuntimeFailure& err) {
+    EXPECT_THAT(std::string(err.what()), HasSubstr("escaped the domain"));
+    EXPECT_EQ(e.step_index(), 1);
+  }
 }
 
 TEST(EngineInput, AutoStepIsSafetyTimesStable) {

@@ -38,6 +38,16 @@ class WallId {
   std::size_t index_;
 };
 
+// The smallest time step an engine accepts [s]: below it a run of any length is endless (a
+// grain of 10 um in a stiff material still steps at about 1e-9 s).
+inline constexpr double kMinTimeStep = 1e-10;
+
+// Memory an engine holds per particle [bytes], for the checks that refuse a particle count the
+// machine cannot hold before anything is allocated: the store, the neighbour lists and contact
+// slots of a dense bed, and a driver's copies while filling (measured as peak resident memory
+// of a silo fill divided by its grains, with a margin; docs/dem_engine.md, "Limits").
+inline constexpr double kBytesPerParticle = 4096.0;
+
 class Engine {
  public:
   // Validates everything (materials for the chosen model, walls, time step) and throws

@@ -37,6 +37,9 @@ struct RunSettings {
   double max_overlap_ratio = 0.2;     // overlap / smaller radius
   double energy_growth_limit = 0.05;  // rise of total energy, fraction of its scale
   int guard_every_steps = 100;
+  // Refuse (before the run) a run whose steps x (particles + 100) exceed this: about a day of
+  // one core per 1e12 (scenario/src/run_limits.h).
+  double max_particle_steps = 1e13;
   std::optional<Vec3> domain_min;  // empty: the initial extent, padded
   std::optional<Vec3> domain_max;
 };
