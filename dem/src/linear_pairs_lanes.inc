@@ -110,7 +110,17 @@ template <class ParamsOf>
 
   // LinearPfc::evaluate, lane by lane.
   const D vn = dot(rel_velocity, n);
-  D fn = kn * overlap - dashpot_normal * root_mass * vn;
+  // LinearPfc::dashpot_share, its division only for a group where a contact opens or closes.
+  D cn = dashpot_normal * root_mass;
+  D cs = dashpot_shear * root_mass;
+  const D travel = select(less(vn, zero()), neg(vn), vn) * splat(s.dt);
+  const auto onset = less(overlap, travel);
+  if (any(onset)) {
+    const D share = select(onset, splat(0.5) + overlap / travel, splat(1.0));
+    cn = cn * share;
+    cs = cs * share;
+  }
+  D fn = kn * overlap - cn * vn;
   const D fn_floor = select(less(fn, zero()), zero(), fn);  // std::max(fn, 0.0)
   if (!pr[0]->normal_tension) fn = fn_floor;  // a model option, the same for every pair
 
@@ -132,7 +142,7 @@ template <class ParamsOf>
   const M sliding = greater(fs2, limit * limit);
   const V3 fs_slide = fs * (limit / sqrt(fs2));
   const V3 xi_slide = neg(fs_slide) / ks;
-  const V3 fs_stick = fs - dashpot_shear * root_mass * vt;
+  const V3 fs_stick = fs - cs * vt;
   fs = select(sliding, fs_slide, fs_stick);
   xi = select(sliding, xi_slide, xi);
   const V3 force = fn * n + fs;

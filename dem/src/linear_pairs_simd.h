@@ -101,6 +101,7 @@ inline D less(D a, D b) { return _mm_cmplt_pd(a, b); }
 inline D greater(D a, D b) { return _mm_cmpgt_pd(a, b); }
 inline D equal(D a, D b) { return _mm_cmpeq_pd(a, b); }
 inline D zero() { return _mm_setzero_pd(); }
+inline bool any(D mask) { return _mm_movemask_pd(mask) != 0; }
 inline void store_all(D v, double* out) { _mm_storeu_pd(out, v); }
 template <class P>
 [[gnu::always_inline]] inline void store1(D v, const P& ptr) {
@@ -154,6 +155,7 @@ inline D less(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }  // as ucomi
 inline D greater(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
 inline D equal(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
 inline D zero() { return _mm256_setzero_pd(); }
+inline bool any(D mask) { return _mm256_movemask_pd(mask) != 0; }
 inline void store_all(D v, double* out) { _mm256_storeu_pd(out, v); }
 template <class P>
 [[gnu::always_inline]] inline void store1(D v, const P& ptr) {
@@ -306,6 +308,7 @@ inline M less(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
 inline M greater(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
 inline M equal(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_EQ_OQ); }
 inline D zero() { return _mm512_setzero_pd(); }
+inline bool any(M mask) { return mask != 0; }
 inline void store_all(D v, double* out) { _mm512_storeu_pd(out, v); }
 // Lane l to ptr[l][offset], by halves and quarters: a loop over lanes through memory becomes a
 // scatter (microcode on Zen 4), and an array of offset pointers a vector add whose input, just

@@ -54,11 +54,31 @@ struct LinearPfc {
     return std::max(p.kn, p.ks);
   }
 
+  // The dashpots' share of a step in which the contact opens or closes. Velocity Verlet applies
+  // the force at t_n over [t_n - dt/2, t_n + dt/2]; the spring force starts from zero, but the
+  // dashpot's jumps to c |vn| at first touch, so charging it for the whole cell misplaces an
+  // impulse of up to c |vn| dt / 2: a first-order error in the restitution (3 % at the default
+  // step for damping 0.3). The contact has touched for tau = overlap / |vn| of the step (to first
+  // order), so it is in contact for 1/2 + tau / dt of the cell: less when it began inside the cell,
+  // more when it began in the cell before, whose evaluation saw no overlap. Separation is the
+  // mirror image. From the second step on tau > dt and the share is 1 (bit for bit the plain
+  // force). See docs/dem_engine.md, "Contact onset".
+  static double dashpot_share(double overlap, double vn, double dt) {
+    const double travel = std::abs(vn) * dt;
+    return overlap < travel ? 0.5 + overlap / travel : 1.0;
+  }
+
   static ContactForce evaluate(const Params& p, const ContactGeometry& g, double* history) {
     const Vec3& n = g.normal;
     const double vn = g.rel_velocity.dot(n);  // > 0 when separating
     const double root_mass = std::sqrt(g.mass_eff);
-    double fn = p.kn * g.overlap - p.dashpot_normal * root_mass * vn;
+    double cn = p.dashpot_normal * root_mass;
+    double cs = p.dashpot_shear * root_mass;
+    if (const double share = dashpot_share(g.overlap, vn, g.dt); share != 1.0) {
+      cn *= share;
+      cs *= share;
+    }
+    double fn = p.kn * g.overlap - cn * vn;
     if (!p.normal_tension) fn = std::max(fn, 0.0);
 
     ContactForce out;
@@ -80,7 +100,7 @@ struct LinearPfc {
       fs *= limit / norm;
       xi = -fs / p.ks;
     } else {
-      fs -= p.dashpot_shear * root_mass * vt;
+      fs -= cs * vt;
     }
     out.force += fs;
     return out;
