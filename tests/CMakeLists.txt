@@ -1,7 +1,7 @@
 include(${PROJECT_SOURCE_DIR}/cmake/Testing.cmake)
 # Each module's tests live in their own folder and register with silosense_test().
 foreach(dir io dem scenario ensemble surface optimize calibrate inventory report apps
-    reliability)
+    reliability fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
