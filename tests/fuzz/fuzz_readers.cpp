@@ -64,7 +64,34 @@ struct Shared {
   std::int64_t accepted = 0, input_errors = 0, runtime_failures = 0, failures = 0;
   std::int64_t unnamed = 0;  // error messages that do not name the file
   std::int64_t beat = 0;     // bumped per item, for the hang watch
+  // Distinct uncaught exceptions (by signature_of_exception), so each is reported once.
+  static constexpr int kMaxKinds = 64;
+  int kinds = 0;
+  char kind[kMaxKinds][200] = {};
+  char kind_saved[kMaxKinds][200] = {};
+  std::int64_t kind_count[kMaxKinds] = {};
 };
+
+// An exception's kind: its message with numbers and quoted text blanked, so that one bug is one
+// kind however many inputs show it.
+std::string signature_of_exception(const std::string& what) {
+  std::string out;
+  bool quoted = false;
+  for (const char c : what) {
+    if (c == '\'') {
+      quoted = !quoted;
+      out += c;
+    } else if (quoted) {
+      if (out.back() != '~') out += '~';
+    } else if (c >= '0' && c <= '9') {
+      if (out.empty() || out.back() != '#') out += '#';
+    } else {
+      out += c;
+    }
+    if (out.size() >= 150) break;
+  }
+  return out;
+}
 
 // One unit of work: a regression input or a mutated case.
 struct Item {
@@ -146,8 +173,10 @@ std::string run_checked(const Plan& p, const Item& it, Shared& shared,
   } catch (const silosense::io::InputError& e) {
     ++shared.input_errors;
     if (message) *message = e.what();
-    if (std::string(e.what()).find(fs::path(name).filename().string()) == std::string::npos)
-      ++shared.unnamed;
+    if (std::string(e.what()).find(fs::path(name).filename().string()) == std::string::npos &&
+        ++shared.unnamed <= 3)
+      std::fprintf(stderr, "fuzz %s: note: %s: the input error does not name %s: %.300s\n",
+                   p.target->name.c_str(), it.label.c_str(), name.c_str(), e.what());
     return {};
   } catch (const silosense::io::RuntimeFailure& e) {
     ++shared.runtime_failures;
@@ -181,8 +210,18 @@ int run_items(const Options& o, const Plan& p, std::size_t from, Shared& shared)
     std::string what = run_checked(p, it, shared);
     if (!what.empty()) {
       ++shared.failures;
-      report_failure(o, p, it, what);
       status = 3;
+      const std::string sig = signature_of_exception(what);
+      int k = 0;
+      while (k < shared.kinds && sig != shared.kind[k]) ++k;
+      if (k == shared.kinds && k < Shared::kMaxKinds) {
+        ++shared.kinds;
+        std::snprintf(shared.kind[k], sizeof shared.kind[k], "%s", sig.c_str());
+        std::snprintf(shared.kind_saved[k], sizeof shared.kind_saved[k], "%s (%s)",
+                      saved_name(p, it).c_str(), it.label.c_str());
+        report_failure(o, p, it, what);
+      }
+      if (k < Shared::kMaxKinds) ++shared.kind_count[k];
       if (!o.keep_going) break;
     }
     ++shared.finished;
@@ -205,12 +244,23 @@ std::vector<Frame> stack_of(const std::string& report) {
     const std::string line = report.substr(pos, end - pos);
     pos = end + 1;
     const std::size_t hash = line.find_first_not_of(' ');
+    if (hash == std::string::npos || line[hash] != '#') continue;
+    // "in FUNCTION /src/file.cpp:12:3", "in FUNCTION (/bin/exe+0x12)" or, not symbolized,
+    // "(/lib/libtomlplusplus.so.3+0x199b7)".
     const std::size_t in = line.find(" in ");
-    const std::size_t file = line.rfind(" /");
-    if (hash == std::string::npos || line[hash] != '#' || in == std::string::npos ||
-        file == std::string::npos || file < in + 4)
-      continue;
-    out.push_back({line.substr(in + 4, file - in - 4), line.substr(file + 1)});
+    std::size_t where = line.rfind(" /");
+    if (where == std::string::npos || (in != std::string::npos && where < in))
+      where = line.rfind(" (");
+    if (where == std::string::npos) continue;
+    std::string location = line.substr(where + 1);
+    if (location.front() == '(') location = location.substr(1, location.find(')') - 1);
+    std::string function = in != std::string::npos && where > in + 4
+                               ? line.substr(in + 4, where - in - 4)
+                               : fs::path(location).filename().string();
+    // Without its parameters: "silosense::io::{anon}::GzLines::next".
+    for (std::size_t a; (a = function.find("(anonymous namespace)")) != std::string::npos;)
+      function.replace(a, 21, "{anon}");
+    out.push_back({function.substr(0, function.find('(')), location});
   }
   return out;
 }
@@ -230,19 +280,24 @@ std::string words_after(const std::string& text, const std::string& marker, int 
 // What identifies a crash: the sanitizer's kind, the top frame and the first frame in our code.
 std::string signature_of(const std::string& report, const std::string& source_dir,
                          std::string* ours) {
-  std::string kind = words_after(report, "ERROR: AddressSanitizer: ", 1);
+  std::string kind = words_after(report, "SUMMARY: AddressSanitizer: ", 1);
   if (kind.empty()) kind = words_after(report, "runtime error: ", 3);
   if (kind.empty()) kind = words_after(report, "ERROR: LeakSanitizer: ", 2);
   if (kind.empty()) kind = "crash";
   const auto frames = stack_of(report);
   const std::string top = frames.empty() ? "?" : frames[0].function;
+  // Ours: the first frame in a silosense namespace outside the driver (file:line when the build
+  // has debug information).
   for (const auto& f : frames)
-    if (f.location.rfind(source_dir, 0) == 0 &&
-        f.location.find("/tests/fuzz/") == std::string::npos) {
-      *ours = f.function + " " + f.location.substr(source_dir.size() + 1);
+    if (f.function.find("silosense::") != std::string::npos &&
+        f.function.find("silosense::fuzz::") == std::string::npos) {
+      *ours = f.function + (f.location.rfind(source_dir, 0) == 0
+                                ? " " + f.location.substr(source_dir.size() + 1)
+                                : "");
       break;
     }
-  return kind + " in " + top.substr(0, 80) + " | " + ours->substr(0, ours->find(' '));
+  return kind + " in " + top.substr(0, top.find('(')).substr(0, 80) +
+         " | ours: " + ours->substr(0, ours->find(' '));
 }
 
 // Runs the saved input again in a fresh process whose sanitizer unwinds slowly through
@@ -330,11 +385,11 @@ int supervise(const Options& o, const Plan& p) {
     }
     const auto at = static_cast<std::size_t>(shared->current);
     const Item it = item_at(p, at);
-    std::string ours = "(no frame of ours)";
+    std::string ours = "-";
     std::string sig = hung ? "hang (over " + std::to_string(static_cast<int>(o.timeout_s)) + " s)"
                            : signature_of(report, p.context.source_dir, &ours);
     std::string saved;
-    if (!hung && ours == "(no frame of ours)") {
+    if (!hung && ours == "-") {
       saved = save_input(o, p, it);
       const std::string again = triage(p, saved);
       std::string ours_again = ours;
@@ -375,6 +430,10 @@ int supervise(const Options& o, const Plan& p) {
       p.regressions.size(), static_cast<long long>(shared->accepted),
       static_cast<long long>(shared->input_errors), static_cast<long long>(shared->unnamed),
       static_cast<long long>(shared->runtime_failures), static_cast<long long>(shared->failures));
+  for (int k = 0; k < shared->kinds; ++k)
+    std::printf("  uncaught x%lld: %s\n    first: %s\n",
+                static_cast<long long>(shared->kind_count[k]), shared->kind[k],
+                shared->kind_saved[k]);
   for (const auto& [sig, c] : crashes)
     std::printf("  crash x%zu: %s\n    first: %s, saved %s\n    ours: %s\n", c.count, sig.c_str(),
                 c.first_label.c_str(), c.saved.c_str(), c.ours.c_str());
@@ -394,9 +453,10 @@ std::vector<Item> regressions_of(const Target& t, const std::string& source_dir)
     out.push_back({"regression " + f.stem().string(), read_bytes(f.string()), 0,
                    "tests/fuzz/crashes/" + f.filename().string(), std::nullopt});
   if (t.generated_regressions)
-    for (auto& r : t.generated_regressions())
-      out.push_back({"regression " + r.name, std::move(r.bytes), 0,
-                     "generated (" + std::to_string(r.bytes.size()) + " bytes)", std::nullopt});
+    for (auto& r : t.generated_regressions()) {
+      const std::string what = "generated: " + r.name;
+      out.push_back({"regression " + r.name, std::move(r.bytes), 0, what, std::nullopt});
+    }
   return out;
 }
 

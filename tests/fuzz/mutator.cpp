@@ -80,9 +80,9 @@ constexpr std::array<std::string_view, 40> kBoundaryNumbers = {
 
 // Characters that mean something to one of our formats (TOML, JSON, CSV, LAMMPS dumps).
 constexpr std::string_view kSyntax = "[]{}\",=:.\n\r\t\\ #'-+eE0x_T Z/";
-constexpr std::array<std::string_view, 12> kOpeners = {
-    "[",       "{",   "[[", "a = [", "a = {b = ", "{\"a\": ",
-    "[[a]]\n", "[a.", "\"", "'''",   "\"\"\"",    "ITEM: "};
+constexpr std::array<std::string_view, 13> kOpeners = {
+    "[",   "{",  "[[", "a = [",  "a = {b = ", "{\"a\": ", "[[a]]\n",
+    "[a.", ".a", "\"", "\'\'\'", "\"\"\"",    "ITEM: "};
 
 constexpr std::array<std::uint64_t, 12> kBoundaryIntegers = {0ULL,
                                                              1ULL,

@@ -105,9 +105,12 @@ Outcome run_scenario(const std::string& text, std::uint64_t variant, const Conte
   });
 }
 
-std::vector<Regression> toml_deep() {
-  return {{"toml-deep-arrays", "[run]\nduration_s = 1\nx = " + deep("[", "]", kDeep, "1") + "\n"},
-          {"toml-deep-inline-tables", "a = " + deep("{b = ", "}", kDeep, "1") + "\n"}};
+// Nesting by arrays, inline tables, dotted keys and table headers.
+std::vector<Regression> toml_deep(const std::string& head) {
+  return {{"deep-arrays", head + "x = " + deep("[", "]", kDeep, "1") + "\n"},
+          {"deep-inline-tables", head + "x = " + deep("{b = ", "}", kDeep, "1") + "\n"},
+          {"deep-dotted-key", head + "x" + deep(".a", "", kDeep, " = 1\n")},
+          {"deep-table-header", head + "[x" + deep(".a", "", kDeep, "]\ny = 1\n")}};
 }
 
 // ---- The plant's silo file ------------------------------------------------------------------
@@ -156,10 +159,6 @@ bulk_density_kg_m3 = 700
 Outcome run_silo(const std::string& text, std::uint64_t, const Context&, std::string* name) {
   *name = "fuzz.silo.toml";
   return guarded([&] { (void)inventory::parse_silo_file(text, "fuzz.silo.toml"); });
-}
-
-std::vector<Regression> silo_deep() {
-  return {{"silo-deep-arrays", "[silo]\ndiameter_m = " + deep("[", "]", kDeep, "0.6") + "\n"}};
 }
 
 // ---- layouts.json and its error models ------------------------------------------------------
@@ -545,8 +544,10 @@ Outcome run_readings(const std::string& text, std::uint64_t, const Context&, std
 std::vector<Target> make_targets() {
   const auto none = [] { return std::vector<Regression>{}; };
   std::vector<Target> t;
-  t.push_back({"toml", ".toml", InputKind::kText, scenario_corpus, toml_deep, run_scenario});
-  t.push_back({"silo", ".toml", InputKind::kText, silo_corpus, silo_deep, run_silo});
+  t.push_back({"toml", ".toml", InputKind::kText, scenario_corpus,
+               [] { return toml_deep("[run]\nduration_s = 1\n"); }, run_scenario});
+  t.push_back({"silo", ".toml", InputKind::kText, silo_corpus,
+               [] { return toml_deep("[silo]\ndiameter_m = 0.6\n"); }, run_silo});
   t.push_back({"layouts", ".json", InputKind::kText, layouts_corpus,
                [] { return json_deep(R"({"format": "silosense-layouts", "version": 2, "x": )"); },
                run_layouts});
