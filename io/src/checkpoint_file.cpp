@@ -142,10 +142,14 @@ void write_entries(const std::string& tmp, const Checkpoint& c) {
     put_entries(f, c);
     ok = H5Fflush(f, H5F_SCOPE_GLOBAL) >= 0;
   } catch (...) {
-    H5Fclose(f);
+    if (H5Fclose(f) < 0) h5::note_unclosed_file();
     throw;
   }
-  ok = H5Fclose(f) >= 0 && ok;
+  // A failed close leaves HDF5 unable to shut down cleanly at exit (h5_util.h).
+  if (H5Fclose(f) < 0) {
+    h5::note_unclosed_file();
+    ok = false;
+  }
   if (!ok) throw RuntimeFailure(tmp + ": writing the checkpoint failed (disk full?)");
 }
 

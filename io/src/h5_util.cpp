@@ -121,9 +121,16 @@ Handle file_access(bool locking) {
 
 }  // namespace
 
+Handle untimed(hid_t creation_class) {
+  Handle plist(H5Pcreate(creation_class));
+  H5Pset_obj_track_times(plist.get(), false);
+  return plist;
+}
+
 Handle create_file(const std::string& path) {
   const Handle fapl = file_access(true);
-  return Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+  const Handle fcpl = untimed(H5P_FILE_CREATE);
+  return Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
 }
 
 Handle open_file_readonly(const std::string& path) {
@@ -169,7 +176,8 @@ Handle open_group(hid_t loc, const std::string& name) {
 }
 
 Handle create_group(hid_t loc, const std::string& name) {
-  Handle g(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  const Handle gcpl = untimed(H5P_GROUP_CREATE);
+  Handle g(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
   if (!g.valid())
     throw RuntimeFailure(fmt::format("cannot create group {}: {}", name, error_text()));
   return g;
@@ -432,8 +440,8 @@ void write_array(hid_t loc, const std::string& name, hid_t type, const void* dat
                  std::size_t cols) {
   hsize_t dims[2] = {rows, cols};
   Handle space(H5Screate_simple(cols > 0 ? 2 : 1, dims, nullptr));
-  Handle ds(
-      H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  const Handle dcpl = untimed(H5P_DATASET_CREATE);
+  Handle ds(H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
   if (!ds.valid())
     throw RuntimeFailure(fmt::format("cannot create dataset {}: {}", name, error_text()));
   if (rows > 0)
@@ -522,7 +530,7 @@ void create_series(hid_t loc, const std::string& name, hid_t type) {
   hsize_t maxdims[1] = {H5S_UNLIMITED};
   hsize_t chunk[1] = {1024};
   Handle space(H5Screate_simple(1, dims, maxdims));
-  Handle plist(H5Pcreate(H5P_DATASET_CREATE));
+  Handle plist = untimed(H5P_DATASET_CREATE);
   H5Pset_chunk(plist.get(), 1, chunk);
   Handle ds(
       H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT));

@@ -97,13 +97,22 @@ class GzLines {
         if (line_.empty()) return false;
         break;  // the last line has no newline
       }
-      line_ += buf_;
+      // gzgets copies a NUL byte but strlen stops there: a chunk that neither ends the line, nor
+      // fills the buffer, nor ends the file holds one (a binary or damaged file).
+      const std::size_t got = std::strlen(buf_);
+      if ((got == 0 || buf_[got - 1] != '\n') && got + 1 < sizeof buf_ && !gzeof(file_))
+        throw InputError(fmt::format(
+            "{}:{}: the line holds a NUL byte; this is not a LAMMPS/LIGGGHTS text dump, or it is "
+            "damaged",
+            path_, line_no_ + 1));
+      line_.append(buf_, got);
       if (line_.size() > kMaxDumpLineBytes + 1)  // + 1: its end of line
         throw InputError(fmt::format(
             "{}:{}: the line is longer than {} MiB; this is not a LAMMPS/LIGGGHTS text dump, or "
             "it is damaged (a dump's lines are a few hundred bytes)",
             path_, line_no_ + 1, kMaxDumpLineBytes >> 20));
-      if (line_.back() == '\n') break;  // else the line is longer than buf_: keep reading
+      if (!line_.empty() && line_.back() == '\n')
+        break;  // else the line is longer than buf_: keep reading
     }
     ++line_no_;
     while (!line_.empty() && (line_.back() == '\n' || line_.back() == '\r')) line_.pop_back();

@@ -28,8 +28,7 @@ std::string holder_of(int fd) {
 }
 }  // namespace
 
-OutputLock::OutputLock(const std::string& path, const std::string& option,
-                       const std::string& what)
+OutputLock::OutputLock(const std::string& path, const std::string& option, const std::string& what)
     : lock_path_(path + ".lock") {
   // The holder removes the lock file when it is done, so a lock taken on a file that was just
   // unlinked is retried on the new one (the path must still name the locked file).
@@ -48,7 +47,8 @@ OutputLock::OutputLock(const std::string& path, const std::string& option,
           "output elsewhere",
           option, path, other));
     }
-    struct stat held {}, named {};
+    struct stat held {
+    }, named{};
     if (::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &named) == 0 &&
         held.st_ino == named.st_ino && held.st_dev == named.st_dev) {
       fd_ = fd;

@@ -175,6 +175,7 @@ void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) 
     const hsize_t dims[2] = {f.ny, f.nx};
     const Handle space(H5Screate_simple(2, dims, nullptr));
     const Handle props(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_obj_track_times(props.get(), false);  // the same surfaces give the same bytes
     if (f.nx > 0 && f.ny > 0) {
       H5Pset_chunk(props.get(), 2, dims);
       H5Pset_deflate(props.get(), 4);

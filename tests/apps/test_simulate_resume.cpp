@@ -95,6 +95,11 @@ void expect_same_run(const std::string& a_path, const std::string& b_path) {
   EXPECT_EQ(differing, 0u);
 }
 
+// Runs `scenario` with checkpoints into `run` and kills it once the checkpoint holds `frames`
+// frames; false when the run ended first (defined below).
+bool killed_after_checkpoint(const std::string& scenario, const std::string& run,
+                             const std::string& ckpt, long frames);
+
 TEST(SimulateResume, KilledRunResumesToTheSameFinalFrameBitForBit) {
   const auto scenario = temp_path("tiny.toml");
   write_text(scenario, tiny_scenario());
@@ -176,15 +181,11 @@ TEST(SimulateResume, BadResumesAreInputErrors) {
 
   // A checkpoint whose run file was replaced by a shorter one.
   const auto run = temp_path("run.h5"), ckpt = temp_path("run.ckpt");
-  const pid_t pid = start_simulate({scenario, "-o", run, "-q", "--threads", "1",
-                                    "--checkpoint-every", "0.05", "--checkpoint", ckpt});
-  while (checkpoint_progress(ckpt).second < 2) {
-    int status = 0;
-    ASSERT_NE(waitpid(pid, &status, WNOHANG), pid) << "the run ended before the checkpoint";
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
+  // A run that ends between the check and the kill removes its checkpoint: try again.
+  bool killed = false;
+  for (int attempt = 0; attempt < 3 && !killed; ++attempt)
+    killed = killed_after_checkpoint(scenario, run, ckpt, 2) && std::filesystem::exists(ckpt);
+  ASSERT_TRUE(killed) << "the run ended before it was killed after its second frame";
   const auto shorter = temp_path("shorter.h5");
   r = run_silosense(fmt::format("simulate {} -o {} -q", quoted(generic), quoted(shorter)));
   ASSERT_EQ(r.code, 0) << r.err;

@@ -66,8 +66,9 @@ TEST(EngineInput, RigidGrainIsRefusedNamingTheKey) {
 
 TEST(EngineInput, TimeStepBelowTheFloorIsRefused) {
   SystemSpec spec = one_sphere_on_floor();
-  spec.materials.front().kn = 1e300;
-  spec.materials.front().ks = 1e300;
+  // Stiff but not rigid (rigid is >= 1e150, refused above): the stable step is about 1e-71 s.
+  spec.materials.front().kn = 1e140;
+  spec.materials.front().ks = 1e140;
   const std::string text = input_error_text(spec);
   EXPECT_THAT(text, HasSubstr("below the floor"));
   EXPECT_THAT(text, HasSubstr("run.time_step_s"));

@@ -379,27 +379,11 @@ Outcome run_dump(const std::string& bytes, std::uint64_t variant, const Context&
 
 // ---- HDF5: snapshot and surface files -------------------------------------------------------
 
-// HDF5 stamps each object with the time it was written; those four bytes are set to one value
-// so that the seeds, and thus every case, are the same bits on every run.
-void pin_timestamps(std::string& bytes, std::int64_t from, std::int64_t to) {
-  for (std::size_t i = 0; i + 4 <= bytes.size(); ++i) {
-    std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k)
-      v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i + k])) << (8 * k);
-    if (static_cast<std::int64_t>(v) >= from && static_cast<std::int64_t>(v) <= to)
-      for (int k = 0; k < 4; ++k)
-        bytes[i + k] = static_cast<char>((std::uint32_t{1700000000} >> (8 * k)) & 0xff);
-  }
-}
-
 template <class Write>
 std::string written_file(const std::string& path, Write&& write) {
-  const std::int64_t from = static_cast<std::int64_t>(std::time(nullptr)) - 2;
+  // The writers record no object times, so the seeds are the same bits on every run.
   write(path);
-  const std::int64_t to = static_cast<std::int64_t>(std::time(nullptr)) + 2;
-  std::string bytes = read_bytes(path);
-  pin_timestamps(bytes, from, to);
-  return bytes;
+  return read_bytes(path);
 }
 
 io::SiloGeometry seed_silo() {

@@ -166,8 +166,9 @@ void add_corrupt_cases(std::vector<Case>& v) {
                   -1L, -100L, -1000L, -5000L}) {
     const std::string where = at < 0 ? fmt::format("end_minus_{}", -at) : fmt::format("{}", at);
     auto m = kDamaged;
-    v.push_back(resume_case("ckpt_flipped_byte_" + where,
-                            [at](const std::string& d) { flip_byte(d + "/run.h5.ckpt", at); }, m));
+    v.push_back(resume_case(
+        "ckpt_flipped_byte_" + where,
+        [at](const std::string& d) { flip_byte(d + "/run.h5.ckpt", at); }, m));
   }
   v.push_back(resume_case(
       "ckpt_flipped_byte_middle",
@@ -184,8 +185,8 @@ void add_corrupt_cases(std::vector<Case>& v) {
       put_text(d + "/run.h5.ckpt", b);
     };
   };
-  v.push_back(resume_case("ckpt_truncated_empty", truncate_to(0), {"run.h5.ckpt", "is empty",
-                                                                   "the file is damaged"}));
+  v.push_back(resume_case("ckpt_truncated_empty", truncate_to(0),
+                          {"run.h5.ckpt", "is empty", "the file is damaged"}));
   v.push_back(resume_case("ckpt_truncated_100", truncate_to(100),
                           {"run.h5.ckpt", "truncated", "the file is damaged"}));
   v.push_back(resume_case("ckpt_truncated_header_only", truncate_to(512),
@@ -206,13 +207,14 @@ void add_corrupt_cases(std::vector<Case>& v) {
                             put_text(d + "/run.h5.ckpt", file_text(d + "/run.h5.ckpt") + "junk");
                           },
                           {"run.h5.ckpt", "where its header says", "the file is damaged"}));
-  v.push_back(resume_case("ckpt_zeroed_header",
-                          [](const std::string& d) {
-                            std::string b = file_text(d + "/run.h5.ckpt");
-                            std::fill(b.begin(), b.begin() + 512, '\0');
-                            put_text(d + "/run.h5.ckpt", b);
-                          },
-                          kDamaged));
+  v.push_back(resume_case(
+      "ckpt_zeroed_header",
+      [](const std::string& d) {
+        std::string b = file_text(d + "/run.h5.ckpt");
+        std::fill(b.begin(), b.begin() + 512, '\0');
+        put_text(d + "/run.h5.ckpt", b);
+      },
+      kDamaged));
 }
 
 void add_foreign_and_stale_cases(std::vector<Case>& v) {
@@ -230,46 +232,44 @@ void add_foreign_and_stale_cases(std::vector<Case>& v) {
       "ckpt_foreign_scenario_file",
       [](const std::string& d) { put_text(d + "/run.h5.ckpt", file_text(d + "/ck.toml")); },
       {"run.h5.ckpt", "not a silosense checkpoint"}));
-  v.push_back(resume_case("ckpt_newer_format_version",
-                          [](const std::string& d) { reseal(d + "/run.h5.ckpt", 99); },
-                          {"run.h5.ckpt", "format version 99", "reads format version 3",
-                           "without --resume"}));
   v.push_back(resume_case(
-      "ckpt_stale_other_silosense_version",
-      [](const std::string& d) {
-        const std::string me = "silosense " + std::string(SILOSENSE_VERSION_TEXT);
-        std::string other = me;
-        other.back() = other.back() == '9' ? '8' : '9';
-        replace_bytes(d + "/run.h5.ckpt", me, other);
-        reseal(d + "/run.h5.ckpt");
-      },
-      {"run.h5.ckpt", "stale checkpoint: written by silosense", "--allow-other-version",
-       "without --resume"}));
-  v.push_back(resume_case(
-      "ckpt_stale_run_file_of_another_scenario",
-      [](const std::string& d) {
-        fs::copy_file(fixture("tiny.h5"), d + "/run.h5.keep", fs::copy_options::overwrite_existing);
-      },
-      {"run.h5.ckpt", "stale checkpoint", "run.h5.keep", "the scenario differs", "hash",
-       "without --resume"}));
+      "ckpt_newer_format_version", [](const std::string& d) { reseal(d + "/run.h5.ckpt", 99); },
+      {"run.h5.ckpt", "format version 99", "reads format version 3", "without --resume"}));
+  v.push_back(resume_case("ckpt_stale_other_silosense_version",
+                          [](const std::string& d) {
+                            const std::string me =
+                                "silosense " + std::string(SILOSENSE_VERSION_TEXT);
+                            std::string other = me;
+                            other.back() = other.back() == '9' ? '8' : '9';
+                            replace_bytes(d + "/run.h5.ckpt", me, other);
+                            reseal(d + "/run.h5.ckpt");
+                          },
+                          {"run.h5.ckpt", "stale checkpoint: written by silosense",
+                           "--allow-other-version", "without --resume"}));
+  v.push_back(resume_case("ckpt_stale_run_file_of_another_scenario",
+                          [](const std::string& d) {
+                            fs::copy_file(fixture("tiny.h5"), d + "/run.h5.keep",
+                                          fs::copy_options::overwrite_existing);
+                          },
+                          {"run.h5.ckpt", "stale checkpoint", "run.h5.keep", "the scenario differs",
+                           "hash", "without --resume"}));
   v.back().unchanged = {"run.h5.ckpt", "run.h5.keep"};
-  v.push_back(resume_case(
-      "ckpt_missing_run_file", [](const std::string& d) { fs::remove(d + "/run.h5.keep"); },
-      {"run.h5.ckpt", "run.h5.keep", "is missing", "run the scenario afresh"}));
+  v.push_back(resume_case("ckpt_missing_run_file",
+                          [](const std::string& d) { fs::remove(d + "/run.h5.keep"); },
+                          {"run.h5.ckpt", "run.h5.keep", "is missing", "run the scenario afresh"}));
   v.back().unchanged = {"run.h5.ckpt"};
-  v.push_back(resume_case(
-      "ckpt_missing_run_file_after_finish",
-      [](const std::string& d) {
-        fs::remove(d + "/run.h5.keep");
-        fs::copy_file(fixture("tiny.h5"), d + "/run.h5");
-      },
-      {"run.h5.ckpt", "is missing", "may have finished into"}));
+  v.push_back(resume_case("ckpt_missing_run_file_after_finish",
+                          [](const std::string& d) {
+                            fs::remove(d + "/run.h5.keep");
+                            fs::copy_file(fixture("tiny.h5"), d + "/run.h5");
+                          },
+                          {"run.h5.ckpt", "is missing", "may have finished into"}));
   v.back().unchanged = {"run.h5.ckpt", "run.h5"};
   v.back().absent = {};
-  v.push_back(resume_case(
-      "ckpt_run_file_not_hdf5",
-      [](const std::string& d) { put_text(d + "/run.h5.keep", "not a run file\n"); },
-      {"run.h5.keep"}));
+  v.push_back(
+      resume_case("ckpt_run_file_not_hdf5",
+                  [](const std::string& d) { put_text(d + "/run.h5.keep", "not a run file\n"); },
+                  {"run.h5.keep"}));
   v.push_back(resume_case("ckpt_resume_other_output", nullptr,
                           {"-o other.h5", "run.h5.ckpt", "drop -o", "without --resume"},
                           "simulate --resume run.h5.ckpt -o other.h5 -q"));
@@ -278,23 +278,24 @@ void add_foreign_and_stale_cases(std::vector<Case>& v) {
                           "simulate ck.toml --resume run.h5.ckpt -q"));
   v.push_back(resume_case("ckpt_resume_missing_checkpoint", nullptr, {"nowhere.ckpt"},
                           "simulate --resume nowhere.ckpt -q"));
-  v.push_back(resume_case("ckpt_resume_directory", [](const std::string& d) {
-    fs::create_directories(d + "/adir");
-  }, {"adir"}, "simulate --resume adir -q"));
+  v.push_back(resume_case(
+      "ckpt_resume_directory", [](const std::string& d) { fs::create_directories(d + "/adir"); },
+      {"adir"}, "simulate --resume adir -q"));
   v.push_back(resume_case(
       "ckpt_relative_path_other_cwd_damaged",
       [](const std::string& d) {
         fs::create_directories(d + "/sub");
-        for (const char* f : {"run.h5.ckpt", "run.h5.keep"}) fs::rename(d + "/" + f, d + "/sub/" + f);
+        for (const char* f : {"run.h5.ckpt", "run.h5.keep"})
+          fs::rename(d + "/" + f, d + "/sub/" + f);
         flip_byte(d + "/sub/run.h5.ckpt", -10);
       },
       {"sub/run.h5.ckpt", "the file is damaged"}, "simulate --resume sub/run.h5.ckpt -q"));
   v.back().unchanged = {"sub/run.h5.ckpt", "sub/run.h5.keep"};
   v.back().absent = {"sub/run.h5", "run.h5"};
-  v.push_back(resume_case(
-      "ckpt_concurrent_resume_refused",
-      [](const std::string& d) { hold_lock(d + "/run.h5.lock"); },
-      {"-o", "run.h5", "another silosense is writing it", "pid 4242", "write the output elsewhere"}));
+  v.push_back(resume_case("ckpt_concurrent_resume_refused",
+                          [](const std::string& d) { hold_lock(d + "/run.h5.lock"); },
+                          {"-o", "run.h5", "another silosense is writing it", "pid 4242",
+                           "write the output elsewhere"}));
 }
 
 // A resume that works: from another folder, with a relative path; the run ends in RUN.h5.
@@ -316,18 +317,19 @@ Case ok_resume(std::string name, std::string args, std::string sub,
           .exit_code = 0,
           .absent = {sub + "/run.h5.keep", sub + "/run.h5.ckpt", sub + "/run.h5.lock",
                      sub + "/run.h5.xmf.tmp"},
-          .check = [sub](const std::string& d, const RunResult&) {
-            const std::string dir = d + "/" + sub;
-            EXPECT_TRUE(fs::exists(dir + "/run.h5"));
-            const std::string xmf = file_text(dir + "/run.xmf");
-            EXPECT_NE(xmf.find("run.h5:/frames/"), std::string::npos) << xmf.substr(0, 600);
-            EXPECT_EQ(xmf.find(".keep"), std::string::npos);
-          }};
+          .check =
+              [sub](const std::string& d, const RunResult&) {
+                const std::string dir = d + "/" + sub;
+                EXPECT_TRUE(fs::exists(dir + "/run.h5"));
+                const std::string xmf = file_text(dir + "/run.xmf");
+                EXPECT_NE(xmf.find("run.h5:/frames/"), std::string::npos) << xmf.substr(0, 600);
+                EXPECT_EQ(xmf.find(".keep"), std::string::npos);
+              }};
 }
 
 void add_resume_ok_cases(std::vector<Case>& v) {
-  v.push_back(ok_resume("ok_resume_relative_from_parent", "simulate --resume sub/run.h5.ckpt -q",
-                        "sub"));
+  v.push_back(
+      ok_resume("ok_resume_relative_from_parent", "simulate --resume sub/run.h5.ckpt -q", "sub"));
   v.push_back(ok_resume("ok_resume_in_place", "simulate --resume run.h5.ckpt -q -o run.h5", "."));
   v.push_back(ok_resume("ok_resume_folder_moved", "simulate --resume moved/deeper/run.h5.ckpt -q",
                         "moved/deeper"));
@@ -337,16 +339,15 @@ void add_resume_ok_cases(std::vector<Case>& v) {
                           put_text(d + "/run.h5.ckpt.tmp", "half");
                         }));
   v.back().absent.push_back("./run.h5.ckpt.tmp");
-  Case other = ok_resume("ok_resume_other_version_allowed",
-                         "simulate --resume run.h5.ckpt -q --allow-other-version", ".",
-                         [](const std::string& d) {
-                           const std::string me =
-                               "silosense " + std::string(SILOSENSE_VERSION_TEXT);
-                           std::string o = me;
-                           o.back() = o.back() == '9' ? '8' : '9';
-                           replace_bytes(d + "/run.h5.ckpt", me, o);
-                           reseal(d + "/run.h5.ckpt");
-                         });
+  Case other = ok_resume(
+      "ok_resume_other_version_allowed", "simulate --resume run.h5.ckpt -q --allow-other-version",
+      ".", [](const std::string& d) {
+        const std::string me = "silosense " + std::string(SILOSENSE_VERSION_TEXT);
+        std::string o = me;
+        o.back() = o.back() == '9' ? '8' : '9';
+        replace_bytes(d + "/run.h5.ckpt", me, o);
+        reseal(d + "/run.h5.ckpt");
+      });
   v.push_back(other);
 }
 
@@ -374,12 +375,13 @@ void add_output_cases(std::vector<Case>& v) {
                        "--checkpoint-every 1 -q",
                .message = {"-o run.ckpt", "is also an input"},
                .unchanged = {"tiny.toml", "run.ckpt"}});
-  v.push_back({.name = "loss_simulate_checkpoint_is_scenario",
-               .fixtures = {"tiny.toml"},
-               .args = "simulate tiny.toml -o out.h5 --checkpoint tiny.toml --checkpoint-every 1 -q",
-               .message = {"--checkpoint tiny.toml", "is also an input"},
-               .unchanged = {"tiny.toml"},
-               .absent = {"out.h5"}});
+  v.push_back(
+      {.name = "loss_simulate_checkpoint_is_scenario",
+       .fixtures = {"tiny.toml"},
+       .args = "simulate tiny.toml -o out.h5 --checkpoint tiny.toml --checkpoint-every 1 -q",
+       .message = {"--checkpoint tiny.toml", "is also an input"},
+       .unchanged = {"tiny.toml"},
+       .absent = {"out.h5"}});
   v.push_back({.name = "loss_simulate_checkpoint_is_part_file",
                .fixtures = {"tiny.toml"},
                .args = "simulate tiny.toml -o out.h5 --checkpoint out.h5.part --checkpoint-every 1 "
@@ -387,11 +389,12 @@ void add_output_cases(std::vector<Case>& v) {
                .message = {"--checkpoint out.h5.part", "is also an input"},
                .unchanged = {"tiny.toml"},
                .absent = {"out.h5"}});
-  v.push_back({.name = "loss_generic_output_is_scenario",
-               .setup = [](const std::string& d) { put_text(d + "/drop.toml", generic_scenario()); },
-               .args = "simulate drop.toml -o drop.toml -q",
-               .message = {"-o drop.toml", "is also an input"},
-               .unchanged = {"drop.toml"}});
+  v.push_back(
+      {.name = "loss_generic_output_is_scenario",
+       .setup = [](const std::string& d) { put_text(d + "/drop.toml", generic_scenario()); },
+       .args = "simulate drop.toml -o drop.toml -q",
+       .message = {"-o drop.toml", "is also an input"},
+       .unchanged = {"drop.toml"}});
   v.push_back({.name = "loss_resume_output_is_checkpoint",
                .setup = [](const std::string& d) { copy_ck(d); },
                .args = "simulate --resume run.h5.ckpt -o run.h5.ckpt -q",
@@ -410,12 +413,13 @@ void add_output_cases(std::vector<Case>& v) {
                .message = {"out.h5 is unchanged", "out.failed.h5"},
                .unchanged = {"out.h5", "tiny.toml"},
                .absent = {"out.h5.lock", "out.h5.xmf"},
-               .check = [](const std::string& d, const RunResult&) {
-                 EXPECT_TRUE(fs::exists(d + "/out.failed.h5"));
-                 // It failed in the fill, before its first frame: a sidecar with no frames.
-                 EXPECT_NE(file_text(d + "/out.failed.xmf").find("<Xdmf"), std::string::npos);
-                 EXPECT_EQ(file_text(d + "/out.failed.xmf").find(".part"), std::string::npos);
-               }});
+               .check =
+                   [](const std::string& d, const RunResult&) {
+                     EXPECT_TRUE(fs::exists(d + "/out.failed.h5"));
+                     // It failed in the fill, before its first frame: a sidecar with no frames.
+                     EXPECT_NE(file_text(d + "/out.failed.xmf").find("<Xdmf"), std::string::npos);
+                     EXPECT_EQ(file_text(d + "/out.failed.xmf").find(".part"), std::string::npos);
+                   }});
   v.push_back({.name = "loss_bad_scenario_keeps_previous_result",
                .fixtures = {"tiny.toml", "tiny.h5"},
                .setup =
@@ -464,19 +468,22 @@ void add_output_cases(std::vector<Case>& v) {
                .args = "simulate drop.toml -o out.h5 -q",
                .exit_code = 0,
                .absent = {"out.h5.lock", "out.h5.xmf"},
-               .check = [](const std::string& d, const RunResult&) {
-                 EXPECT_NE(file_text(d + "/out.h5"), "an older result");
-                 EXPECT_NE(file_text(d + "/out.xmf").find("out.h5:/frames"), std::string::npos);
-               }});
-  v.push_back({.name = "ok_generic_without_extension",
-               .setup = [](const std::string& d) { put_text(d + "/drop.toml", generic_scenario()); },
-               .args = "simulate drop.toml -o out -q",
-               .exit_code = 0,
-               .absent = {"out.lock", "out.h5.xmf"},
-               .check = [](const std::string& d, const RunResult&) {
-                 EXPECT_TRUE(fs::exists(d + "/out"));
-                 EXPECT_NE(file_text(d + "/out.xmf").find("out:/frames"), std::string::npos);
-               }});
+               .check =
+                   [](const std::string& d, const RunResult&) {
+                     EXPECT_NE(file_text(d + "/out.h5"), "an older result");
+                     EXPECT_NE(file_text(d + "/out.xmf").find("out.h5:/frames"), std::string::npos);
+                   }});
+  v.push_back(
+      {.name = "ok_generic_without_extension",
+       .setup = [](const std::string& d) { put_text(d + "/drop.toml", generic_scenario()); },
+       .args = "simulate drop.toml -o out -q",
+       .exit_code = 0,
+       .absent = {"out.lock", "out.h5.xmf"},
+       .check =
+           [](const std::string& d, const RunResult&) {
+             EXPECT_TRUE(fs::exists(d + "/out"));
+             EXPECT_NE(file_text(d + "/out.xmf").find("out:/frames"), std::string::npos);
+           }});
 }
 
 std::vector<Case> checkpoint_cases() {

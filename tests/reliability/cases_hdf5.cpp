@@ -504,7 +504,7 @@ void full_disk_cases(std::vector<Case>& v) {
                         64, {"run.h5", "cannot write", "File too large"}, {}));
   v.push_back(full_disk("loss_simulate_checkpoint_full_disk", {"tiny.toml"},
                         "simulate tiny.toml -o run.h5 -q --checkpoint-every 0.05", 64,
-                        {"checkpoint"}, {}, false));
+                        {"checkpoint", "run.h5 is unchanged"}, {"run.h5", "run.h5.ckpt.tmp"}));
   v.push_back(full_disk("loss_import_full_disk", {"dump.lammps"},
                         "import dump.lammps -o run.h5 -q --silo-diameter 1 --silo-height 1.5", 8,
                         {"run.h5", "cannot", "File too large"}, {"run.h5"}));
@@ -581,12 +581,12 @@ TEST(Hdf5Live, InspectAndVolumeReadARunBeingWritten) {
     _exit(127);
   }
   ASSERT_GT(pid, 0);
-  // The file the writer writes: run.h5, or a temporary name beside it renamed at the end.
+  // The file the writer writes: run.h5.part, renamed to run.h5 at the end.
   const auto written = [&]() -> std::string {
     if (fs::exists(run)) return run;
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string n = e.path().filename().string();
-      if (n.starts_with("run.h5") && !n.ends_with(".xmf")) return e.path().string();
+      if (n == "run.h5.part") return e.path().string();
     }
     return "";
   };

@@ -92,18 +92,19 @@ Case silo(std::string name, std::string from, std::string to, std::vector<std::s
 Case text_case(std::string name, const char* base, std::string from, std::string to,
                std::vector<std::string> message, int exit_code = 2) {
   const std::string text = base;
-  return {.name = std::move(name),
-          .setup =
-              [text, from, to](const std::string& dir) {
-                put_text(dir + "/s.toml", text);
-                if (!from.empty()) edit_file(dir + "/s.toml", from, to);
-              },
-          .args = "simulate s.toml -o run.h5 -q",
-          .exit_code = exit_code,
-          .message = std::move(message),
-          .unchanged = {"s.toml"},
-          .absent = exit_code == 0 ? std::vector<std::string>{} : std::vector<std::string>{"run.h5"},
-          .timeout_s = 30};
+  return {
+      .name = std::move(name),
+      .setup =
+          [text, from, to](const std::string& dir) {
+            put_text(dir + "/s.toml", text);
+            if (!from.empty()) edit_file(dir + "/s.toml", from, to);
+          },
+      .args = "simulate s.toml -o run.h5 -q",
+      .exit_code = exit_code,
+      .message = std::move(message),
+      .unchanged = {"s.toml"},
+      .absent = exit_code == 0 ? std::vector<std::string>{} : std::vector<std::string>{"run.h5"},
+      .timeout_s = 30};
 }
 Case drop(std::string name, std::string from, std::string to, std::vector<std::string> message,
           int exit_code = 2) {
@@ -121,9 +122,10 @@ std::vector<Case> runaway_cases() {
   v.push_back(silo("hang_grain_kn_inf", kn, "density = 820.0\nkn = inf",
                    {"material.grain.kn = inf", "a grain cannot be rigid", "finite stiffness"}));
   v.push_back(silo("strict_grain_kn_nan", kn, "density = 820.0\nkn = nan", {"kn", "out of range"}));
-  v.push_back(silo("strict_grain_kn_negative", kn, "density = 820.0\nkn = -1.0e5",
-                   {"kn", "out of range"}));
-  v.push_back(silo("strict_grain_kn_zero", kn, "density = 820.0\nkn = 0.0", {"kn", "out of range"}));
+  v.push_back(
+      silo("strict_grain_kn_negative", kn, "density = 820.0\nkn = -1.0e5", {"kn", "out of range"}));
+  v.push_back(
+      silo("strict_grain_kn_zero", kn, "density = 820.0\nkn = 0.0", {"kn", "out of range"}));
   v.push_back(silo("hang_grain_kn_absurd", kn, "density = 820.0\nkn = 1e300",
                    {"material.grain.kn = 1e+300", "a grain cannot be rigid"}));
   v.push_back(silo("hang_grain_kn_below_floor", kn, "density = 820.0\nkn = 1e100",
@@ -134,25 +136,28 @@ std::vector<Case> runaway_cases() {
   v.push_back(silo("hang_grain_ks_inf", ks, "kn = 1.0e5\nks = inf",
                    {"material.grain.ks = inf", "a grain cannot be rigid"}));
   v.push_back(silo("strict_grain_ks_nan", ks, "kn = 1.0e5\nks = nan", {"ks", "out of range"}));
-  v.push_back(silo("strict_grain_ks_negative", ks, "kn = 1.0e5\nks = -5.0", {"ks", "out of range"}));
+  v.push_back(
+      silo("strict_grain_ks_negative", ks, "kn = 1.0e5\nks = -5.0", {"ks", "out of range"}));
   v.push_back(silo("hang_grain_ks_absurd", ks, "kn = 1.0e5\nks = 1e300",
                    {"material.grain.ks = 1e+300", "a grain cannot be rigid"}));
   const std::string rho = "density = 820.0";
   v.push_back(silo("strict_grain_density_inf", rho, "density = inf", {"density", "out of range"}));
   v.push_back(silo("strict_grain_density_nan", rho, "density = nan", {"density", "out of range"}));
-  v.push_back(silo("strict_grain_density_negative", rho, "density = -820.0",
-                   {"density", "out of range"}));
+  v.push_back(
+      silo("strict_grain_density_negative", rho, "density = -820.0", {"density", "out of range"}));
   v.push_back(silo("strict_grain_density_zero", rho, "density = 0.0",
                    {"material.grain.density = 0", "must be > 0"}));
   v.push_back(silo("strict_grain_density_absurd", rho, "density = 1e9",
                    {"density", "out of range", "100000"}));
-  v.push_back(silo("hang_grain_density_tiny", rho, "density = 1e-300",
-                   {"below the floor", "density"}));
+  v.push_back(
+      silo("hang_grain_density_tiny", rho, "density = 1e-300", {"below the floor", "density"}));
   const std::string mu = "friction = 0.5";
-  v.push_back(silo("strict_grain_friction_inf", mu, "friction = inf", {"friction", "out of range"}));
-  v.push_back(silo("strict_grain_friction_nan", mu, "friction = nan", {"friction", "out of range"}));
-  v.push_back(silo("strict_grain_friction_negative", mu, "friction = -0.5",
-                   {"friction", "out of range"}));
+  v.push_back(
+      silo("strict_grain_friction_inf", mu, "friction = inf", {"friction", "out of range"}));
+  v.push_back(
+      silo("strict_grain_friction_nan", mu, "friction = nan", {"friction", "out of range"}));
+  v.push_back(
+      silo("strict_grain_friction_negative", mu, "friction = -0.5", {"friction", "out of range"}));
   const std::string dn = "damping_normal = 0.3";
   v.push_back(silo("strict_grain_damping_nan", dn, "damping_normal = nan",
                    {"damping_normal", "out of range"}));
@@ -184,8 +189,9 @@ std::vector<Case> runaway_cases() {
                    {"particles", "out of range"}));
   v.push_back(silo("strict_fill_particles_negative", "particles = 500", "particles = -1",
                    {"particles", "out of range"}));
-  v.push_back(silo("crash_fill_auto_count_overflow", "particles = 500\n", "particles = 0\n",
-                   {"fill.particles = 0 (auto)", "grains", "above the limit", "raise fill.radius_min"}));
+  v.push_back(
+      silo("crash_fill_auto_count_overflow", "particles = 500\n", "particles = 0\n",
+           {"fill.particles = 0 (auto)", "grains", "above the limit", "raise fill.radius_min"}));
   v.back().setup = [](const std::string& dir) {
     edit_file(dir + "/tiny.toml", "diameter = 0.3\nheight = 0.3", "diameter = 1e6\nheight = 1e6");
     edit_file(dir + "/tiny.toml", "particles = 500\nheight = 0.18", "particles = 0\nheight = 1e5");
@@ -205,10 +211,10 @@ std::vector<Case> runaway_cases() {
                    {"radius_min", "out of range"}));
   v.push_back(silo("strict_fill_porosity_inf", "porosity = 0.45", "porosity = inf",
                    {"porosity", "out of range"}));
-  v.push_back(silo("strict_fill_height_nan", "height = 0.18", "height = nan",
-                   {"height", "out of range"}));
-  v.push_back(silo("strict_fill_multiplier_absurd", "seed = 3", "seed = 3\ninitial_multiplier = 100.0",
-                   {"initial_multiplier", "out of range"}));
+  v.push_back(
+      silo("strict_fill_height_nan", "height = 0.18", "height = nan", {"height", "out of range"}));
+  v.push_back(silo("strict_fill_multiplier_absurd", "seed = 3",
+                   "seed = 3\ninitial_multiplier = 100.0", {"initial_multiplier", "out of range"}));
   v.push_back(silo("hang_pluviation_rain_rate_tiny", "seed = 3",
                    "seed = 3\nmethod = \"pluviation\"\nrain_rate_kg_s = 1e-200",
                    {"fill.rain_rate_kg_s", "run.max_particle_steps"}));
@@ -222,8 +228,8 @@ std::vector<Case> runaway_cases() {
                    {"discharge.max_time_s", "run.max_particle_steps"}));
   v.push_back(silo("strict_discharge_max_time_nan", "max_time_s = 3.0", "max_time_s = nan",
                    {"max_time_s", "out of range"}));
-  v.push_back(silo("hang_snapshot_every_tiny", "snapshot_every_s = 0.25",
-                   "snapshot_every_s = 1e-9", {"discharge.snapshot_every_s", "frames"}));
+  v.push_back(silo("hang_snapshot_every_tiny", "snapshot_every_s = 0.25", "snapshot_every_s = 1e-9",
+                   {"discharge.snapshot_every_s", "frames"}));
   v.push_back(silo("hang_time_step_below_floor", "time_step_s = \"auto\"", "time_step_s = 1e-12",
                    {"below the floor", "run.time_step_s"}));
   v.push_back(silo("strict_time_step_zero", "time_step_s = \"auto\"", "time_step_s = 0.0",
@@ -289,8 +295,10 @@ std::vector<Case> runaway_cases() {
   // Triaxial keys.
   v.push_back(tri("hang_triaxial_particles_50M", "particles = 8615", "particles = 50000000",
                   {"triaxial.particles", "GB", "available"}));
-  v.push_back(tri("crash_triaxial_auto_count_overflow", "particles = 8615\nradius_min = 0.035\n"
-                  "radius_max = 0.07", "particles = 0\nradius_min = 1e-7\nradius_max = 1e-7",
+  v.push_back(tri("crash_triaxial_auto_count_overflow",
+                  "particles = 8615\nradius_min = 0.035\n"
+                  "radius_max = 0.07",
+                  "particles = 0\nradius_min = 1e-7\nradius_max = 1e-7",
                   {"triaxial.particles = 0 (auto)", "above the limit"}));
   v.push_back(tri("hang_triaxial_strain_rate_tiny", "strain_rate = 0.05", "strain_rate = 1e-200",
                   {"triaxial.strain_rate", "run.max_particle_steps"}));
@@ -298,9 +306,11 @@ std::vector<Case> runaway_cases() {
                   "strain_rate = 0.05\nconsolidation_max_time = 1e300",
                   {"triaxial.consolidation_max_time", "run.max_particle_steps"}));
   v.push_back(tri("hang_triaxial_grain_kn_inf", "density = 820.0\nkn = 1.0e8",
-                  "density = 820.0\nkn = inf", {"material.pe.kn = inf", "a grain cannot be rigid"}));
+                  "density = 820.0\nkn = inf",
+                  {"material.pe.kn = inf", "a grain cannot be rigid"}));
   v.push_back(tri("strict_triaxial_confining_nan", "strain_rate = 0.05",
-                  "strain_rate = 0.05\nconfining_stress = nan", {"confining_stress", "out of range"}));
+                  "strain_rate = 0.05\nconfining_stress = nan",
+                  {"confining_stress", "out of range"}));
   v.push_back(tri("strict_triaxial_radius_min_inf", "radius_min = 0.035", "radius_min = inf",
                   {"radius_min", "out of range"}));
 

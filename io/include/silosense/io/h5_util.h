@@ -58,7 +58,10 @@ std::string error_text();
 // 64 KiB are stored) and a strong close degree (closing the file closes everything in it).
 // open_file_readonly opens without HDF5's file lock, so a run that `simulate` is still writing
 // can be read at its last flushed frame. Both return an invalid handle on failure.
+// Objects are created without modification times, so the same content gives the same bytes.
 Handle create_file(const std::string& path);
+// A creation property list of `creation_class` (H5P_GROUP_CREATE, ...) without object times.
+Handle untimed(hid_t creation_class);
 Handle open_file_readonly(const std::string& path);
 Handle open_file_readwrite(const std::string& path);
 
