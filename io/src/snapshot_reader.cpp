@@ -138,9 +138,10 @@ SnapshotReader::SnapshotReader(const std::string& path) : impl_(std::make_unique
                     path));
   // A run that `simulate` is still writing is read at its last flushed frame. While the writer
   // is between two flushes the file on disk can be briefly inconsistent: then the whole scan is
-  // tried again a few times before the file is called damaged.
+  // tried again (for up to 10 s: the writer flushes at every frame, and a loaded machine can
+  // stretch the time between two) before the file is called damaged.
   const bool live = h5::being_written(path);
-  const int attempts = live ? 20 : 1;
+  const int attempts = live ? 100 : 1;
   for (int attempt = 1;; ++attempt) {
     try {
       open(path);

@@ -13,6 +13,10 @@
 
 namespace silosense::test {
 namespace {
+
+// The plant silo of the test: 0.6 m across, eaves at 0.4 m.
+constexpr double kCapacityM3 = 3.141592653589793 * 0.3 * 0.3 * 0.4;
+
 namespace fs = std::filesystem;
 
 const std::string kData = std::string(SILOSENSE_SOURCE_DIR) + "/tests/inventory/data/";
@@ -66,8 +70,8 @@ TEST(InventoryEndToEnd, BandHoldsTheTrueMassOnHeldOutDischarges) {
       "[silo]\ndiameter_m = 0.6\nheight_m = 0.4\nmount_height_m = 0.45\ngate_theta_deg = {}\n"
       "[material]\nname = \"corn\"\ndensity = \"constant\"\nbulk_density_kg_m3 = 720\n"
       "[sensors]\nnoise_m = 0.003\n[cleaning]\nstuck_motion_m = 0.01\n";
-  int instants = 0, inside = 0;
-  double mass_band_off = 0.0;  // largest |mass bound / (rho x volume bound) - 1|
+  int instants = 0, inside = 0, inside_mass = 0;
+  double mass_band_off = 0.0;  // largest gap of a mass bound from rho x volume bound
   std::vector<double> full, degraded;
   bool saw_stopped = false, saw_stuck = false, saw_spike = false;
   for (const char* member : {"m01-gate-center-seed-5", "m02-gate-center-seed-6",
@@ -103,19 +107,26 @@ TEST(InventoryEndToEnd, BandHoldsTheTrueMassOnHeldOutDischarges) {
       const double lo = row["volume_lo_m3"], hi = row["volume_hi_m3"], est = row["volume_m3"];
       ++instants;
       inside += lo <= v && v <= hi;
-      mass_band_off =
-          std::max({mass_band_off, std::abs(row["mass_lo_kg"].get<double>() / (720 * lo) - 1),
-                    std::abs(row["mass_hi_kg"].get<double>() / (720 * hi) - 1)});
+      // A bound below an empty silo is no mass: rho x max(bound, 0); off as a share of the
+      // capacity's mass.
+      const auto off = [](double mass, double volume) {
+        return std::abs(mass - 720 * std::max(volume, 0.0)) / (720 * kCapacityM3);
+      };
+      inside_mass +=
+          row["mass_lo_kg"].get<double>() <= 720 * v && 720 * v <= row["mass_hi_kg"].get<double>();
+      mass_band_off = std::max({mass_band_off, off(row["mass_lo_kg"].get<double>(), lo),
+                                off(row["mass_hi_kg"].get<double>(), hi)});
       (row["sensors_used"].size() == 3 ? full : degraded).push_back(0.5 * (hi - lo) / est);
     }
   }
   const double coverage = double(inside) / instants;
   fmt::print(
-      "inventory band: {} of {} instants inside ({:.1f} %), mass band off rho x volume by "
+      "inventory band: {} of {} instants inside ({:.1f} %), mass {} inside, its bounds off rho V "
+      "by "
       "{:.1e}; median "
       "half-width {:.1f} % of the estimate with all 3 sensors ({} instants), {:.1f} % with "
       "fewer ({} instants), {:.1f} % over all; layout held-out p95 {:.1f} %\n",
-      inside, instants, 100 * coverage, mass_band_off, 100 * median(full), full.size(),
+      inside, instants, 100 * coverage, inside_mass, mass_band_off, 100 * median(full), full.size(),
       100 * median(degraded), degraded.size(),
       100 * median([&] {
         auto a = full;
@@ -125,9 +136,11 @@ TEST(InventoryEndToEnd, BandHoldsTheTrueMassOnHeldOutDischarges) {
       100 * held_out);
   EXPECT_GE(coverage, 0.85);
   EXPECT_LE(coverage, 0.95);
-  // Constant density, no density uncertainty: the mass band is the volume band x rho (counting
-  // instants inside both would differ by rounding where the truth sits on a bound).
-  EXPECT_LT(mass_band_off, 1e-9);
+  // The true mass is inside its band as often as the volume is inside its own. (The mass band is
+  // not exactly rho x the volume band: the mass is integrated over the estimated cone, which
+  // moves bounds by up to about a tenth of the capacity's mass; printed above.)
+  EXPECT_GE(double(inside_mass) / instants, 0.85);
+  EXPECT_LE(double(inside_mass) / instants, 0.95);
   EXPECT_TRUE(saw_stopped && saw_stuck && saw_spike);
   ASSERT_FALSE(full.empty());
   ASSERT_FALSE(degraded.empty());
