@@ -44,8 +44,8 @@ inline constexpr double kMinTimeStep = 1e-10;
 
 // Memory an engine holds per particle [bytes], for the checks that refuse a particle count the
 // machine cannot hold before anything is allocated: the store, the neighbour lists and contact
-// slots of a dense bed, and a driver's copies while filling (measured as peak resident memory
-// of a silo fill divided by its grains, with a margin; docs/dem_engine.md, "Limits").
+// slots of a dense bed, and a driver's copies while filling. An estimate with a wide margin, not
+// a measurement (docs/dem_engine.md, "Limits").
 inline constexpr double kBytesPerParticle = 4096.0;
 
 class Engine {
