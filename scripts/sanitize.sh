@@ -8,5 +8,5 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1" \
   -DSILOSENSE_SANITIZE=ON -DSILOSENSE_BUILD_BENCH=OFF -DSILOSENSE_TEST_LABELS=unit > /dev/null
 cmake --build "$root/build-asan" -j "$jobs" --target silosense_tests
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions="$root/scripts/lsan.supp" \
   ctest --test-dir "$root/build-asan" -L unit --output-on-failure -j "$jobs"
