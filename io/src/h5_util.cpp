@@ -6,6 +6,7 @@
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <atomic>
@@ -483,6 +484,54 @@ std::uint64_t plausible_bytes(hid_t loc) {
   return std::max<std::uint64_t>(std::uint64_t{64} << 20, std::uint64_t{1024} * file_size);
 }
 
+// Each chunk of a chunked dataset, checked before libhdf5 reads it (1.10 copies past its buffers
+// on a chunk whose stored size is wrong): an unfiltered chunk must store exactly its bytes; a
+// deflated one must inflate to exactly them. An empty string when all are sound.
+std::string damaged_chunk(hid_t ds, hid_t dcpl, std::size_t element) {
+  const int nfilters = H5Pget_nfilters(dcpl);
+  Handle space(H5Dget_space(ds));
+  hsize_t chunks = 0;
+  if (nfilters < 0 || !space.valid() || H5Dget_num_chunks(ds, space.get(), &chunks) < 0)
+    return "has an unreadable chunk index";
+  const int rank = H5Pget_chunk(dcpl, 0, nullptr);
+  if (rank <= 0 || rank > 8) return "has an unreadable chunk shape";
+  hsize_t dims[8] = {};
+  H5Pget_chunk(dcpl, rank, dims);
+  hsize_t bytes = element;
+  for (int i = 0; i < rank; ++i) bytes *= dims[i];
+  if (bytes == 0 || bytes > (hsize_t{1} << 31)) return "has a bad chunk shape";
+  for (int f = 0; f < nfilters; ++f) {
+    unsigned flags = 0, config = 0;
+    std::size_t nvalues = 0;
+    char name[64];
+    if (H5Pget_filter2(dcpl, static_cast<unsigned>(f), &flags, &nvalues, nullptr, sizeof name, name,
+                       &config) != H5Z_FILTER_DEFLATE)
+      return "uses a filter other than deflate";
+  }
+  std::vector<unsigned char> raw, plain(static_cast<std::size_t>(bytes));
+  for (hsize_t c = 0; c < chunks; ++c) {
+    hsize_t offset[8] = {}, size = 0;
+    unsigned mask = 0;
+    haddr_t addr = 0;
+    if (H5Dget_chunk_info(ds, space.get(), c, offset, &mask, &addr, &size) < 0)
+      return fmt::format("chunk {} is unreadable", c);
+    if (nfilters == 0 || mask != 0) {
+      if (size != bytes) return fmt::format("chunk {} stores {} of its {} bytes", c, size, bytes);
+      continue;
+    }
+    if (size == 0 || size > 2 * bytes + 1024) return fmt::format("chunk {} has a bad size", c);
+    raw.resize(static_cast<std::size_t>(size));
+    std::uint32_t filters = 0;
+    if (H5Dread_chunk(ds, H5P_DEFAULT, offset, &filters, raw.data()) < 0)
+      return fmt::format("chunk {} cannot be read", c);
+    uLongf out = static_cast<uLongf>(bytes);
+    if (uncompress(plain.data(), &out, raw.data(), static_cast<uLong>(size)) != Z_OK ||
+        out != bytes)
+      return fmt::format("chunk {} does not inflate to its {} bytes", c, bytes);
+  }
+  return "";
+}
+
 template <typename T>
 std::vector<T> read_all(hid_t loc, const std::string& name, hid_t mem_type,
                         const std::string* where) {
@@ -505,6 +554,20 @@ std::vector<T> read_all(hid_t loc, const std::string& name, hid_t mem_type,
   if (n < 0) return fail("has no readable shape");
   if (static_cast<std::uint64_t>(n) > plausible_bytes(loc) / sizeof(T))
     return fail(fmt::format("claims {} values, more than the file can hold", n));
+  // A compact or contiguous dataset stores exactly its values: a layout message claiming other
+  // storage is damaged, and libhdf5 1.10 would copy past its buffer reading it.
+  const Handle dcpl(H5Dget_create_plist(ds.get()));
+  const H5D_layout_t layout = dcpl.valid() ? H5Pget_layout(dcpl.get()) : H5D_LAYOUT_ERROR;
+  if (layout == H5D_LAYOUT_ERROR) return fail("has no readable layout");
+  const std::size_t element = type.valid() ? H5Tget_size(type.get()) : 0;
+  if ((layout == H5D_COMPACT || layout == H5D_CONTIGUOUS) && n > 0 &&
+      H5Dget_storage_size(ds.get()) != static_cast<hsize_t>(n) * element)
+    return fail(fmt::format("stores {} bytes for {} values of {} bytes",
+                            H5Dget_storage_size(ds.get()), n, element));
+  if (layout == H5D_CHUNKED && n > 0) {
+    const std::string bad = damaged_chunk(ds.get(), dcpl.get(), element);
+    if (!bad.empty()) return fail(bad);
+  }
   std::vector<T> out(static_cast<std::size_t>(n));
   if (!out.empty() && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     return fail(fmt::format("cannot be read ({})", error_text()));
