@@ -7,54 +7,20 @@
 
 #include <map>
 
+#include "tiny_silo.h"
+
 namespace silosense::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-// 500 grains in a 0.3 m silo, centre gate, a frame every 0.25 s: about 3 s to simulate.
-constexpr const char* kTinyScenario = R"(name = "tiny_silo"
-[run]
-time_step_s = "auto"
-[material.grain]
-density = 820.0
-kn = 1.0e5
-ks = 1.0e5
-friction = 0.5
-damping_normal = 0.3
-damping_shear = 0.3
-[material.wall]
-density = 7850.0
-kn = 1.0e8
-ks = 1.0e8
-friction = 0.4
-damping_normal = 0.3
-damping_shear = 0.3
-[silo]
-diameter = 0.3
-height = 0.3
-wall_material = "wall"
-[[gate]]
-name = "centre"
-size_x = 0.12
-size_y = 0.12
-[fill]
-material = "grain"
-particles = 500
-height = 0.18
-radius_min = 0.010
-radius_max = 0.015
-porosity = 0.45
-seed = 3
-[settle]
-kinetic_energy_per_particle = 1e-7
-max_time_s = 1.0
-[discharge]
-max_time_s = 3.0
-snapshot_every_s = 0.25
-stop_mass_fraction = 0.6
-jam_time_s = 0.5
-)";
+// The tiny silo (tests/support/tiny_silo.h) with a frame every 0.25 s of its discharge.
+std::string tiny_scenario() {
+  std::string t = kTinySilo;
+  const std::string after = "[discharge]\nmax_time_s = 3.0\n";
+  t.insert(t.find(after) + after.size(), "snapshot_every_s = 0.25\n");
+  return t;
+}
 
 constexpr const char* kSilo = R"([silo]
 diameter_m = 0.3
@@ -86,7 +52,7 @@ struct Builder {
 const std::map<std::string, Builder>& builders() {
   static const std::map<std::string, Builder> b = {
       {"tiny.toml",
-       {{}, [] { write_text((fixture_dir() / "tiny.toml").string(), kTinyScenario); }}},
+       {{}, [] { write_text((fixture_dir() / "tiny.toml").string(), tiny_scenario()); }}},
       {"silo.toml", {{}, [] { write_text((fixture_dir() / "silo.toml").string(), kSilo); }}},
       {"tiny.h5",
        {{"tiny.toml"},
