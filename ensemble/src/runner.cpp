@@ -18,6 +18,7 @@
 #include <fstream>
 #include <thread>
 
+#include "silosense/ensemble/member_commands.h"
 #include "silosense/io/errors.h"
 
 extern char** environ;
@@ -111,15 +112,6 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args,
   if (rc != 0)
     throw io::RuntimeFailure(fmt::format("cannot start {}: {}", program, std::strerror(rc)));
   return pid;
-}
-
-// The last "error:" or "failure:" line a child wrote to its log.
-std::string last_error(const std::string& log) {
-  std::ifstream is(log);
-  std::string line, found;
-  while (std::getline(is, line))
-    if (line.rfind("error:", 0) == 0 || line.rfind("failure:", 0) == 0) found = line;
-  return found;
 }
 
 std::string duration_text(double s) {
@@ -219,7 +211,7 @@ class Runner {
 
   void start(std::size_t i) {
     auto& m = e_.members[i];
-    const std::string run = e_.path_of(m.run), ckpt = run + ".ckpt";
+    const std::string run = e_.path_of(m.run), ckpt = checkpoint_of(run);
     Running r{i, -1, false, Clock::now()};
     m.error.clear();
     std::string how;
@@ -229,18 +221,15 @@ class Runner {
         how = " (simulated before: volume only)";
         r.pid = spawn_volume(m);
       } else {
-        const std::string every = fmt::format("{}", o_.checkpoint_every_s);
         std::vector<std::string> args;
         if (fs::exists(ckpt)) {
-          args = {"simulate", "--resume",           ckpt, "-o", run, "--threads",
-                  "1",        "--checkpoint-every", every};
+          args = resume_args(ckpt, run, o_.checkpoint_every_s);
           how = " (resumed from its checkpoint)";
           ++summary_.resumed;
         } else {
           std::error_code ec;
           for (const auto& stale : {run, e_.path_of(m.surface), marker(m)}) fs::remove(stale, ec);
-          args = {"simulate", e_.path_of(m.scenario), "-o", run, "--threads",
-                  "1",        "--checkpoint-every",   every};
+          args = simulate_args(e_.path_of(m.scenario), run, o_.checkpoint_every_s);
         }
         r.pid = spawn(program_, args, e_.path_of(m.log));
       }
@@ -254,7 +243,7 @@ class Runner {
   }
 
   pid_t spawn_volume(const io::EnsembleMember& m) {
-    return spawn(program_, {"volume", e_.path_of(m.run), "-o", e_.path_of(m.surface)},
+    return spawn(program_, volume_args(e_.path_of(m.run), e_.path_of(m.surface)),
                  e_.path_of(m.log));
   }
 
@@ -301,7 +290,7 @@ class Runner {
           why = fmt::format("{} was killed by signal {}", step, WTERMSIG(status));
         else
           why = fmt::format("{} could not be waited for", step);
-        const std::string err = last_error(e_.path_of(m.log));
+        const std::string err = last_error_in_log(e_.path_of(m.log));
         fail(m, fmt::format("{}{}{}", why, err.empty() ? "" : ": ", err));
       }
       running_.erase(running_.begin() + static_cast<std::ptrdiff_t>(k));
