@@ -103,9 +103,10 @@ int run_run(const EnsembleArgs& a) {
 
 // The simulate job's memory: the engine's estimate per grain (dem::kBytesPerParticle) over the
 // member's grain count (fill.particles, or the fill height's volume at fill.porosity over the mean
-// grain volume), plus the process' own (libraries, HDF5 buffers, the height-field grid).
+// grain volume), plus 100 MB for the process' own (libraries, HDF5 buffers); a 400-grain member
+// peaks at 19 MB resident, so the margin is wide on small members.
 int member_memory_mb(const std::string& text, const std::string& path) {
-  constexpr double kProcessMb = 200.0;
+  constexpr double kProcessMb = 100.0;
   const scenario::SiloScenario sc = scenario::parse_silo_scenario(text, path);
   const auto& f = sc.silo.fill;
   double grains = static_cast<double>(f.particles);
@@ -150,7 +151,12 @@ int run_plan(const EnsembleArgs& a) {
     const ensemble::Expansion x = ensemble::expand(ensemble::read_ensemble_spec(a.file, presets));
     optimize::MemberSet set;
     set.axes = x.ensemble.axes;
-    for (const auto& m : x.ensemble.members) set.members.push_back({m.name, m.parameters});
+    for (const auto& m : x.ensemble.members) {
+      optimize::Member member;
+      member.name = m.name;
+      member.parameters = m.parameters;
+      set.members.push_back(member);
+    }
     try {
       optimize::resolve_schemes(a.validate, set);
     } catch (const io::InputError& err) {
@@ -170,14 +176,15 @@ int run_plan(const EnsembleArgs& a) {
   o.optimize_threads = a.optimize_threads;
   o.simulate_runtime_min = a.simulate_runtime_min;
   o.planned_by = command_line_of(a);
+  o.directory = a.output;
   for (std::size_t i = 0; i < texts.size(); ++i)
     o.member_mem_mb.push_back(member_memory_mb(texts[i], e.path_of(e.members[i].scenario)));
   const auto written = ensemble::write_workflow(e, o, a.output);
   const std::string snakefile = (dir / "Snakefile").string();
   fmt::print("workflow: {} ({} file{} written){}\n", snakefile, written.size(),
              written.size() == 1 ? "" : "s", written.empty() ? ", unchanged" : "");
-  fmt::print("run it:   snakemake -s {} -j 2 --keep-going\n", snakefile);
-  fmt::print("Slurm:    snakemake -s {} --profile {}\n", snakefile, (dir / "slurm").string());
+  fmt::print("run it:   cd {} && snakemake -j 2 --keep-going\n", a.output);
+  fmt::print("Slurm:    cd {} && snakemake --profile slurm\n", a.output);
   return kExitOk;
 }
 

@@ -8,14 +8,27 @@ namespace silosense::ensemble {
 
 std::vector<std::string> simulate_args(const std::string& scenario, const std::string& run,
                                        double checkpoint_every_s) {
-  return {"simulate",  scenario, "-o", run, "--threads", "1", "--checkpoint-every",
+  return {"simulate",
+          scenario,
+          "-o",
+          run,
+          "--threads",
+          "1",
+          "--checkpoint-every",
           fmt::format("{}", checkpoint_every_s)};
 }
 
 std::vector<std::string> resume_args(const std::string& checkpoint, const std::string& run,
                                      double checkpoint_every_s) {
-  return {"simulate", "--resume", checkpoint,           "-o",
-          run,        "--threads", "1", "--checkpoint-every", fmt::format("{}", checkpoint_every_s)};
+  return {"simulate",
+          "--resume",
+          checkpoint,
+          "-o",
+          run,
+          "--threads",
+          "1",
+          "--checkpoint-every",
+          fmt::format("{}", checkpoint_every_s)};
 }
 
 std::vector<std::string> volume_args(const std::string& run, const std::string& surface) {

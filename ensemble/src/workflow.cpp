@@ -16,10 +16,11 @@ namespace {
 
 // The rules. Everything that varies lives in workflow.yaml, except the simulate and volume
 // command lines, which come from member_commands.h so that they stay the runner's.
-constexpr const char* kSnakefile = R"snakefile(# Snakemake workflow of ensemble "@NAME@" (docs/scale-out.md, "Workflow (Snakemake)").
+constexpr const char* kSnakefile =
+    R"snakefile(# Snakemake workflow of ensemble "@NAME@" (docs/scale-out.md, "Workflow (Snakemake)").
 # Written by `@PLANNED_BY@`; plan again rather than edit it.
-#   one machine:    snakemake -s @DIR@/Snakefile -j 2 --keep-going
-#   Slurm cluster:  snakemake -s @DIR@/Snakefile --profile @DIR@/slurm
+#   one machine:    cd @DIR@ && snakemake -j 2 --keep-going
+#   Slurm cluster:  cd @DIR@ && snakemake --profile slurm
 #   after a failed member, on the members that finished: add --config partial=true
 import json
 import os
@@ -44,8 +45,11 @@ def surfaces(wildcards):
     return files
 
 
+# The member surfaces are targets themselves: a deleted one is made again, and what depends on
+# it after it.
 rule all:
     input:
+        surfaces,
         "report",
         "evaluate.json",
 
@@ -144,8 +148,9 @@ rule report:
 
 // A profile for Snakemake 7's generic cluster support (`--cluster`): each job becomes one
 // sbatch job with the rule's threads, mem_mb and runtime; its Slurm log goes to logs/slurm/.
-constexpr const char* kSlurmProfile = R"profile(# Slurm profile of a silosense ensemble workflow (docs/scale-out.md, "Workflow (Snakemake)").
-# snakemake -s DIR/Snakefile --profile DIR/slurm
+constexpr const char* kSlurmProfile =
+    R"profile(# Slurm profile of a silosense ensemble workflow (docs/scale-out.md, "Workflow (Snakemake)").
+# cd DIR && snakemake --profile slurm
 # Each job is one sbatch job in DIR: the rule's threads as --cpus-per-task, its mem_mb as
 # --mem, its runtime (minutes) as --time; Slurm's own log in DIR/logs/slurm/RULE-...-JOBID.log,
 # silosense's in the rule's log file. Add --account/--partition to `cluster` as your site wants.
@@ -195,10 +200,11 @@ std::string read_file(const fs::path& p) {
 
 std::string snakefile_text(const io::Ensemble& e, const WorkflowOptions& o) {
   std::string t = kSnakefile;
+  t = replace_all(t, "@DIR@", o.directory.empty() ? "DIR" : o.directory);
   t = replace_all(t, "@NAME@", e.name);
   t = replace_all(t, "@PLANNED_BY@", o.planned_by);
-  t = replace_all(t, "@DIR@", "DIR");
-  t = replace_all(t, "@SIMULATE@", joined(simulate_args("{input}", "{output}", o.checkpoint_every_s)));
+  t = replace_all(t, "@SIMULATE@",
+                  joined(simulate_args("{input}", "{output}", o.checkpoint_every_s)));
   t = replace_all(t, "@RESUME@",
                   joined(resume_args("{output}.ckpt", "{output}", o.checkpoint_every_s)));
   t = replace_all(t, "@VOLUME@", joined(volume_args("{input}", "{output}")));

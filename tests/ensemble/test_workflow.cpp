@@ -1,7 +1,8 @@
 // The Snakemake workflow `ensemble plan` writes, run for real on the tiny two-member ensemble:
 // `snakemake -j 2` gives the same run and surface files as `ensemble run`; a rerun does
-// nothing; a deleted surface file reruns that member's volume step only (here through the Slurm
-// profile, with an sbatch that runs the job script on this machine); a member made to fail
+// nothing; a deleted surface file reruns that member's volume step only (made through the Slurm
+// profile, with an sbatch that runs the job script on this machine), then the whole-ensemble
+// rules; a member made to fail
 // does not stop the other, and `--config partial=true` optimizes and reports on the one that
 // finished. Skipped, saying so, where snakemake is not installed.
 #include <sys/stat.h>
@@ -19,17 +20,16 @@ namespace fs = std::filesystem;
 bool have_snakemake() { return std::system("snakemake --version >/dev/null 2>&1") == 0; }
 
 RunResult snakemake(const std::string& dir, const std::string& extra) {
-  return run_command("snakemake", fmt::format("-s {}/Snakefile -j 2 --keep-going {}",
-                                              quoted(dir), extra));
+  return run_command("snakemake",
+                     fmt::format("-s {}/Snakefile -j 2 --keep-going {}", quoted(dir), extra));
 }
 
 std::string plan(const std::string& ens, const std::string& dir) {
   fs::remove_all(dir);
-  const auto r = run_silosense(
-      fmt::format("ensemble plan {} -o {} --sensors 1 --optimize-threads 1", quoted(ens),
-                  quoted(dir)));
+  const auto r = run_silosense(fmt::format(
+      "ensemble plan {} -o {} --sensors 1 --optimize-threads 1", quoted(ens), quoted(dir)));
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("snakemake -s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("snakemake -j 2 --keep-going"), std::string::npos) << r.out;
   return dir;
 }
 
@@ -57,15 +57,15 @@ TEST(EnsembleWorkflow, SameFilesAsEnsembleRunRerunsOnlyWhatIsMissing) {
   const std::string ens = write_ensemble();
   const std::string run_dir = temp_path("ensemble_run");
   fs::remove_all(run_dir);
-  auto r = run_silosense(fmt::format("ensemble run {} -o {} --jobs 2", quoted(ens),
-                                     quoted(run_dir)));
+  auto r =
+      run_silosense(fmt::format("ensemble run {} -o {} --jobs 2", quoted(ens), quoted(run_dir)));
   ASSERT_EQ(r.code, 0) << r.err;
 
   const std::string wf = plan(ens, temp_path("workflow"));
   r = snakemake(wf, "");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  for (const char* f : {"layouts.json", "layouts.errors.json", "evaluate.json",
-                        "report/index.html", "workflow/members.txt"})
+  for (const char* f : {"layouts.json", "layouts.errors.json", "evaluate.json", "report/index.html",
+                        "workflow/members.txt"})
     EXPECT_TRUE(fs::exists(wf + "/" + f)) << f;
   // Every member done in ensemble.json (collect), every dataset equal to the runner's, and the
   // run files byte for byte (the surface files name their run file's path, which differs).
@@ -92,20 +92,25 @@ TEST(EnsembleWorkflow, SameFilesAsEnsembleRunRerunsOnlyWhatIsMissing) {
   const std::string bin = temp_path("fake_slurm");
   fs::remove_all(bin);
   write_fake_sbatch(bin);
-  r = run_command("env", fmt::format("PATH={}:\"$PATH\" snakemake -s {}/Snakefile --profile {}/slurm",
-                                     quoted(bin), quoted(wf), quoted(wf)));
+  r = run_command("env",
+                  fmt::format("PATH={}:\"$PATH\" snakemake -s {}/Snakefile --profile {}/slurm "
+                              "members/m02-seed-4/surface.h5",
+                              quoted(bin), quoted(wf), quoted(wf)));
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_EQ(r.err.find("rule simulate"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("rule volume"), std::string::npos) << r.err;
+  r = snakemake(wf, "");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("rule simulate"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("rule volume"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rule optimize"), std::string::npos) << r.err;
   EXPECT_EQ(mtime(m01 + "/run.h5"), run1);
   EXPECT_EQ(mtime(m02 + "/run.h5"), run2);
   EXPECT_EQ(mtime(m01 + "/surface.h5"), surf1);
   expect_same_members(wf, run_dir);
   const std::string args = read_text(bin + "/sbatch.args");
-  EXPECT_NE(args.find("--job-name=silosense-volume --cpus-per-task=1 --mem=202 --time=30"),
+  EXPECT_NE(args.find("--job-name=silosense-volume --cpus-per-task=1 --mem=102 --time=30"),
             std::string::npos)
-      << args;
-  EXPECT_NE(args.find("--job-name=silosense-optimize --cpus-per-task=1"), std::string::npos)
       << args;
   EXPECT_TRUE(fs::exists(wf + "/logs/optimize.log"));
   bool slurm_log = false;

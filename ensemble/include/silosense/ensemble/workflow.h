@@ -19,6 +19,7 @@ struct WorkflowOptions {
   std::vector<int> member_mem_mb;    // per member, the simulate rule's mem_mb
   int simulate_runtime_min = 240;    // per member, the simulate rule's runtime (Slurm --time)
   std::string planned_by;            // the command line that wrote it, for the header
+  std::string directory;             // the directory as the user named it, for the header
 };
 
 // The files' texts, deterministic in their inputs.
