@@ -16,6 +16,10 @@ PACKAGES=(
 )
 # chromium runs the report's browser test (tests/report); SILOSENSE_BROWSER_DEPS=0 leaves it out.
 if [[ "${SILOSENSE_BROWSER_DEPS:-1}" == 1 ]]; then PACKAGES+=(chromium); fi
+# snakemake runs the ensemble workflow and its test (tests/ensemble/test_workflow.cpp, skipped
+# without it); about 70 packages and 680 MB on a bare Debian 12 (mostly Python libraries it
+# depends on). SILOSENSE_WORKFLOW_DEPS=0 leaves it out.
+if [[ "${SILOSENSE_WORKFLOW_DEPS:-1}" == 1 ]]; then PACKAGES+=(snakemake); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
