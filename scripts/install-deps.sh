@@ -13,6 +13,10 @@ PACKAGES=(
   zlib1g-dev
   python3-h5py python3-numpy
   gnuplot-nox
+  # LIGGGHTS-PUBLIC 3.8 and Open MPI: the large-silo route (docs/scale-out.md, "LIGGGHTS") and
+  # its round-trip test. liggghts takes about 117 MB installed (libvtk9.1 and TBB are most of
+  # it), Open MPI about 30 MB more (libopenmpi3, UCX, PMIx, hwloc) on a bare Debian 12.
+  liggghts openmpi-bin
 )
 # chromium runs the report's browser test (tests/report); SILOSENSE_BROWSER_DEPS=0 leaves it out.
 if [[ "${SILOSENSE_BROWSER_DEPS:-1}" == 1 ]]; then PACKAGES+=(chromium); fi

@@ -11,6 +11,7 @@
 
 #include "command.h"
 #include "number_options.h"
+#include "silo_scenario_file.h"
 #include "silosense/io/errors.h"
 #include "silosense/io/lammps_dump.h"
 #include "silosense/io/snapshot_file.h"
@@ -31,6 +32,7 @@ struct ImportArgs {
   double floor_z_m = 0.0;
   double timestep_s = 1.0;
   std::string name;
+  std::string scenario;
   bool allow_truncated = false;
   bool quiet = false;
   // Kept to tell "given" from "left at its default" after parsing.
@@ -115,12 +117,36 @@ int run_import(const ImportArgs& a) {
     if (same_file(d, a.output))
       problems.add(
           fmt::format("-o {} is one of the input dumps; choose another output name", a.output));
+  if (!a.scenario.empty() && has_diameter)
+    problems.add(
+        "--scenario gives the silo and its gates; leave out --silo-diameter and --silo-height");
   problems.throw_if_any();
 
   io::RunInfo info;
   info.scenario_name = a.name.empty() ? std::filesystem::path(a.output).stem().string() : a.name;
   info.scenario_text = provenance(a, shift);
   info.tool_version = io::version_string();
+  io::DumpImportOptions options;
+  if (!a.scenario.empty()) {
+    // The run as if our engine had made it: the scenario's name, text, silo with its gates and
+    // materials; masses from the fill material where the dump has none. A deck written by
+    // silosense export keeps the silo frame, so no shift is needed.
+    const auto s = read_silo_scenario(a.scenario, "--scenario");
+    io::RunInfo own = scenario::silo_run_info(s);
+    own.scenario_text = info.scenario_text + own.scenario_text;
+    if (!a.name.empty()) own.scenario_name = a.name;
+    info = own;
+    for (const auto& m : s.system.materials)
+      if (m.name == s.silo.fill.material) options.density_kg_m3 = m.density;
+    if (!given(a.timestep_opt)) {
+      if (!s.system.run.time_step_s)
+        throw io::InputError(fmt::format(
+            "--scenario {}: its run.time_step_s is \"auto\", so the dump's time step is not "
+            "known; give --timestep-s (the deck's timestep line; silosense export prints it)",
+            a.scenario));
+      options.timestep_s = *s.system.run.time_step_s;
+    }
+  }
   if (has_diameter) {
     io::SiloGeometry silo;
     silo.radius_m = 0.5 * a.silo_diameter_m;
@@ -129,7 +155,6 @@ int run_import(const ImportArgs& a) {
     info.silo = silo;
   }
 
-  io::DumpImportOptions options;
   if (given(a.timestep_opt)) options.timestep_s = a.timestep_s;
   options.shift_m = shift;
   options.read.allow_truncated = a.allow_truncated;
@@ -199,6 +224,11 @@ void add_import_command(CLI::App& app, CommandAction& action) {
              "Time step of the dumped run in s: frame time = timestep x this (default 1; when not "
              "given, a dump's ITEM: TIME is used where present)")
           ->check(number_in({0.0, 1e3, true, "s", "a DEM time step"}));
+  cmd->add_option("--scenario", args->scenario,
+                  "Silo scenario of the run (e.g. exported by silosense export liggghts): the "
+                  "silo, gates and materials are stored as for our own runs, masses come from "
+                  "the fill material, and the time step from run.time_step_s unless "
+                  "--timestep-s is given");
   cmd->add_option("--name", args->name, "Scenario name stored in the file (default: -o's stem)");
   cmd->add_flag("--allow-truncated", args->allow_truncated,
                 "Drop a frame cut off at the end of a dump (a killed run) instead of failing");

@@ -633,6 +633,12 @@ DumpImportSummary import_lammps_dumps(const std::vector<std::string>& dump_paths
         fmt::format("timestep_s = {} must be positive and finite (the dump's "
                     "time step in seconds)",
                     *options.timestep_s));
+  if (options.density_kg_m3 &&
+      !(*options.density_kg_m3 > 0.0 && std::isfinite(*options.density_kg_m3)))
+    throw InputError(
+        fmt::format("density_kg_m3 = {} must be positive and finite (the grains' "
+                    "density in kg/m^3)",
+                    *options.density_kg_m3));
   LammpsDumpReader reader(dump_paths, options.read);
   DumpImportSummary s;
   s.notes = reader.notes();
@@ -672,7 +678,14 @@ DumpImportSummary import_lammps_dumps(const std::vector<std::string>& dump_paths
       h.mechanical_ratio = nan;
       h.max_overlap_ratio = nan;
       h.contacts = -1;
-      if (!d.mass.empty() || (n == 0 && s.has_mass)) {
+      if (d.mass.empty() && options.density_kg_m3) {
+        d.mass.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+          const double r = f.radius[k];
+          d.mass[k] = *options.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        }
+      }
+      if (!d.mass.empty() || (n == 0 && (s.has_mass || options.density_kg_m3))) {
         double total = 0.0, ke = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
           const auto& v = f.velocity[k];

@@ -24,3 +24,10 @@ if(TARGET apps_simulate_resume_test)  # absent when SILOSENSE_TEST_LABELS leaves
   add_dependencies(apps_simulate_resume_test silosense)
   target_include_directories(apps_simulate_resume_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 endif()
+# A settled bed exported to LIGGGHTS, run on 2 MPI processes, imported: the same discharged mass
+# as our engine within 5 % (skipped without liggghts or mpirun).
+silosense_test(apps_liggghts_roundtrip_test SOURCES test_liggghts_roundtrip.cpp
+               LIBS silosense::scenario silosense::io fmt::fmt LABEL regression TIMEOUT 300)
+if(TARGET apps_liggghts_roundtrip_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(apps_liggghts_roundtrip_test silosense)
+endif()

@@ -16,3 +16,6 @@ silosense_test(scenario_triaxial_tests SOURCES test_triaxial.cpp LIBS silosense:
                LABEL verification TIMEOUT 300)
 silosense_test(scenario_triaxial_spec_tests SOURCES test_triaxial_spec.cpp
                LIBS silosense::scenario LABEL unit)
+# The LIGGGHTS export's writers: data file, deck (pair parameters as dem combines them), meshes.
+silosense_test(scenario_liggghts_export_tests SOURCES test_liggghts_export.cpp
+               LIBS silosense::scenario LABEL unit)

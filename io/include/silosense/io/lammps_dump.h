@@ -88,6 +88,10 @@ struct DumpImportOptions {
   std::optional<double> timestep_s;
   // Added to every position, e.g. to bring the silo axis to x = y = 0 and the floor to z = 0.
   Vec3 shift_m{0.0, 0.0, 0.0};
+  // Grain density [kg/m^3] for dumps without a mass or density column (a LIGGGHTS deck written
+  // by silosense export dumps radii only): mass = density x sphere volume. A dump's own column
+  // wins. Unset: such a dump has no masses.
+  std::optional<double> density_kg_m3;
   DumpReadOptions read;
   // Called after each frame written: (frames done, frames total).
   std::function<void(std::size_t, std::size_t)> progress;
