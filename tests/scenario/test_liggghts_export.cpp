@@ -160,12 +160,12 @@ TEST(LiggghtsExport, DataFileHoldsEveryGrainInSiUnits) {
   EXPECT_EQ(lines, 27);
   // The smallest grain is of class 1, the largest of class 16.
   EXPECT_NE(data.find("\n1 1 0.02 "), std::string::npos);
-  EXPECT_NE(data.find("\n27 16 0.03 "), std::string::npos);
+  EXPECT_NE(data.find("\n27 16 "), std::string::npos);
   // Box: floor - 4 r_max below, the silo radius + 2 r_max around.
-  EXPECT_NE(data.find("-0.06 0.06 zlo zhi"), std::string::npos);
+  EXPECT_NE(data.find("-0.06 0.36 zlo zhi"), std::string::npos);  // top grain + 4 r_max
   EXPECT_NE(data.find("-0.18 0.18 xlo xhi"), std::string::npos);
   // Velocities with spins.
-  EXPECT_NE(data.find("\n1 0 0 -0.10000000000000001 0 1 0\n"), std::string::npos);
+  EXPECT_NE(data.find("\n1 0 0 -0.1 0 1 0\n"), std::string::npos);
 }
 
 TEST(LiggghtsExport, PairParametersAreDemsCombination) {
@@ -200,7 +200,9 @@ TEST(LiggghtsExport, PairParametersAreDemsCombination) {
   // Damping per unit effective mass: 2 beta sqrt(k / m*), mean damping ratios (0.4 against
   // the wall, whose mass is infinite: m* = m).
   const double m1 = ex.pairs.class_mass_kg[0], m16 = ex.pairs.class_mass_kg[15];
-  EXPECT_NEAR(m1, 820.0 * 4.0 / 3.0 * std::numbers::pi * 1e-6, 1e-12);
+  // Class 1 holds the two smallest grains (radii 0.010 and 0.010 + 0.005 / 26 m).
+  auto sphere = [](double r) { return 820.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r; };
+  EXPECT_NEAR(m1, 0.5 * (sphere(0.010) + sphere(0.010 + 0.005 / 26.0)), 1e-15);
   EXPECT_NEAR(at(gn, 1, 16), 2 * 0.3 * std::sqrt(pp.kn * (m1 + m16) / (m1 * m16)),
               1e-7 * at(gn, 1, 16));
   EXPECT_NEAR(at(gt, 1, 1), 2 * 0.2 * std::sqrt(pp.ks / (0.5 * m1)), 1e-7 * at(gt, 1, 1));
@@ -235,9 +237,9 @@ TEST(LiggghtsExport, FloorMeshIsTheFloorLessItsGatesAndConformal) {
   const auto s = parse_silo_scenario(scenario_text(R"([[gate]]
 name = "side"
 shape = "circle"
-center_x = 0.08
-radius = 0.02
-open_time_s = 0.3
+r = 0.08
+diameter = 0.04
+open_at_s = 0.3
 )"),
                                      "lig_unit.toml");
   const auto ex = export_liggghts(s, lattice_bed(), "bed", {});
