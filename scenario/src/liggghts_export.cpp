@@ -221,17 +221,16 @@ LiggghtsExport export_liggghts(const SiloScenario& s, const io::Frame& bed,
       s.name, t0, source, bed.size(), wall_type, -half, half, -half, half, zlo, zhi);
   for (std::size_t i = 0; i < bed.size(); ++i) {
     const auto& x = bed.position[i];
-    data += fmt::format("{} {} {} {} {} {} {}\n", bed.id[i] + 1,
-                        size_class(bed.radius[i]) + 1, 2.0 * bed.radius[i], grain.density, x[0],
-                        x[1], x[2]);
+    data += fmt::format("{} {} {} {} {} {} {}\n", bed.id[i] + 1, size_class(bed.radius[i]) + 1,
+                        2.0 * bed.radius[i], grain.density, x[0], x[1], x[2]);
   }
   data += "\nVelocities\n\n";
   for (std::size_t i = 0; i < bed.size(); ++i) {
     const auto& v = bed.velocity[i];
     const io::Vec3 w =
         i < bed.angular_velocity.size() ? bed.angular_velocity[i] : io::Vec3{0.0, 0.0, 0.0};
-    data += fmt::format("{} {} {} {} {} {} {}\n", bed.id[i] + 1, v[0],
-                        v[1], v[2], w[0], w[1], w[2]);
+    data +=
+        fmt::format("{} {} {} {} {} {} {}\n", bed.id[i] + 1, v[0], v[1], v[2], w[0], w[1], w[2]);
   }
   ex.files.push_back({"data.silo", std::move(data)});
 

@@ -50,12 +50,12 @@ height = 0.5
 wall_material = "wall"
 [[gate]]
 name = "centre"
-size_x = 0.12
-size_y = 0.12
+size_x = 0.16
+size_y = 0.16
 [fill]
 material = "grain"
 particles = 1500
-height = 0.3
+height = 0.25
 radius_min = 0.010
 radius_max = 0.015
 porosity = 0.45
@@ -94,7 +94,8 @@ TEST(LiggghtsRoundTrip, DischargedMassMatchesOurEngine) {
   r = run_command(
       "/bin/sh",
       fmt::format("-c {}", quoted(fmt::format("cd {} && OMPI_ALLOW_RUN_AS_ROOT=1 "
-                                              "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun "
+                                              "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                                              "OMPI_MCA_mpi_yield_when_idle=1 mpirun "
                                               "--oversubscribe -np 2 liggghts -in in.silo "
                                               "-log none",
                                               quoted(dir)))));
@@ -105,11 +106,11 @@ TEST(LiggghtsRoundTrip, DischargedMassMatchesOurEngine) {
   ASSERT_EQ(r.code, 0) << r.err;
 
   const io::SnapshotReader lig(imported);
-  ASSERT_EQ(lig.frame_count(), 6u);  // t = 0, 0.1, ..., 0.5 s
+  ASSERT_EQ(lig.frame_count(), 6u);  // t = 0, 0.1, ..., 0.5 s (to the step)
   ASSERT_TRUE(lig.info().silo.has_value());
   ASSERT_EQ(lig.info().silo->gates.size(), 1u);
   const io::Frame last = lig.frame(lig.frame_count() - 1);
-  EXPECT_NEAR(last.time_s, 0.5, dt);
+  EXPECT_NEAR(last.time_s, 0.5, 1e-3);
   const double lig_out = last.discharged_mass_kg;
 
   // Our engine on the same export.
@@ -121,17 +122,18 @@ TEST(LiggghtsRoundTrip, DischargedMassMatchesOurEngine) {
   e.set_hole_open(e.wall("floor"), "centre", true);
   const double m0 = e.total_mass_kg();
   e.remove_below_at_rebuilds(scenario::silo_exit_z(s));
-  e.advance(0.5);
+  e.advance(last.time_s);  // to the last dumped step
   e.remove_particles_below(scenario::silo_exit_z(s));
   const double ours = m0 - e.total_mass_kg();
+  fmt::print("discharged after {:.4f} s: LIGGGHTS {:.4f} kg, silosense {:.4f} kg of {:.4f} kg\n",
+             last.time_s, lig_out, ours, m0);
   ASSERT_GT(ours, 0.05 * m0) << "too little flowed to compare";
   EXPECT_NEAR(lig_out, ours, 0.05 * ours)
       << "LIGGGHTS " << lig_out << " kg, silosense " << ours << " kg of " << m0 << " kg";
 
   // The imported run goes down the chain as our own runs do.
   const std::string surfaces = temp_path("lig.surfaces.h5");
-  r = run_command(kSilosense,
-                  fmt::format("volume {} -o {} -q", quoted(imported), quoted(surfaces)));
+  r = run_command(kSilosense, fmt::format("volume {} -o {}", quoted(imported), quoted(surfaces)));
   ASSERT_EQ(r.code, 0) << r.err;
   r = run_command(kSilosense,
                   fmt::format("evaluate {} --layout center --layout 1/6D", quoted(surfaces)));
