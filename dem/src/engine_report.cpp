@@ -194,7 +194,53 @@ io::Frame Engine::frame() const {
     f.velocity.push_back(to_io(p.velocity[i]));
     f.angular_velocity.push_back(to_io(p.angular_velocity[i]));
   }
+  f.wall_contacts = wall_contacts();
   return f;
+}
+
+io::WallContacts Engine::wall_contacts() const {
+  const EngineState& s = impl_->s;
+  const ParticleStore& p = s.particles;
+  const NeighborLists& l = s.lists;
+  io::WallContacts c;
+  c.walls.reserve(s.walls.size());
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    const PreparedWall& wall = s.walls[w];
+    const char* kind = wall.is_cylinder() ? "cylinder"
+                       : wall.is_plane()  ? "plane"
+                       : wall.is_floor()   ? "floor"
+                                                                  : "polygon";
+    c.walls.push_back(
+        {s.wall_names[w], kind, s.materials[static_cast<std::size_t>(s.wall_material[w])].name});
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = l.wall_begin[i]; k < l.wall_begin[i + 1]; ++k) {
+      const std::uint32_t w = l.wall_index[k];
+      if (!(s.slots.wall_overlap[k] > 0.0) || !s.wall_active[w]) continue;
+      const WallProximity q = s.walls[w].proximity(p.position[i]);
+      // m: into the wall; the contact point on the wall's surface, as the contact loop puts it.
+      const Vec3 m = -q.normal;
+      const Vec3 point = p.position[i] + q.distance * m;
+      const Vec3 force = -s.slots.wall_force[k];
+      const double normal = force.dot(m);
+      const Vec3 shear = force - normal * m;
+      Vec3 t = Vec3::UnitZ().cross(m);
+      Vec3 v;
+      if (t.norm() > 1e-9) {
+        t.normalize();
+        v = m.cross(t);
+      } else {
+        v = Vec3::UnitX();
+        t = Vec3::UnitY();
+      }
+      c.wall.push_back(static_cast<std::int64_t>(w));
+      c.particle_id.push_back(p.id[i]);
+      c.point.push_back(to_io(point));
+      c.force.push_back(to_io(force));
+      c.split.push_back({normal, shear.dot(v), shear.dot(t)});
+    }
+  }
+  return c;
 }
 
 io::HistorySample Engine::history_sample() const {

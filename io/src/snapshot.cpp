@@ -14,4 +14,10 @@ std::optional<double> MaterialRecord::get(const std::string& key) const {
   return std::nullopt;
 }
 
+std::optional<std::size_t> WallContacts::find(const std::string& name) const {
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (walls[k].name == name) return k;
+  return std::nullopt;
+}
+
 }  // namespace silosense::io

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include "h5_util.h"
@@ -26,6 +27,7 @@ constexpr double kMaxLength_m = 1e6;   // positions, silo sizes
 constexpr double kMaxSpeed_m_s = 1e6;  // velocities, angular velocities (rad/s)
 constexpr double kMaxTime_s = 1e12;    // frame and history times
 constexpr double kMaxRadius_m = 1e3;   // a grain
+constexpr double kMaxForce_N = 1e15;   // a wall contact force
 
 // A number attribute that must be present (or has a default) and lie in [lo, hi].
 double number(hid_t obj, const char* key, const std::string& where, double lo, double hi,
@@ -95,7 +97,8 @@ constexpr struct {
 } kFrameDatasets[] = {{"position", 3}, {"radius", 1}, {"velocity", 3}, {"angular_velocity", 3}};
 
 // True when the frame's datasets are a strict prefix of what the writer writes, in its order
-// (id, position, radius, velocity, angular_velocity): a frame cut off while being written.
+// (id, position, radius, velocity, angular_velocity; the optional wall_contacts group comes
+// before them, so a frame cut off inside it lacks 'id'): a frame cut off while being written.
 bool cut_off(hid_t g) {
   bool missing = false;
   for (const char* name : {"id", "position", "radius", "velocity", "angular_velocity"}) {
@@ -117,6 +120,76 @@ std::string frame_shape_problem(hid_t g, hsize_t n) {
                          e.cols == 1 ? "" : fmt::format("x{}", e.cols));
   }
   return "";
+}
+
+// /frames/NNNNNN/wall_contacts: shapes, wall indices and finite values checked.
+WallContacts read_wall_contacts(hid_t frame, const std::string& frame_where) {
+  const std::string where = frame_where + ": wall_contacts";
+  auto g = h5::open_group(frame, "wall_contacts");
+  if (!g.valid())
+    throw InputError(fmt::format("{}: the group cannot be opened; the file is damaged", where));
+  WallContacts c;
+  if (h5::exists(g.get(), "walls")) {
+    auto walls = h5::open_group(g.get(), "walls");
+    if (!walls.valid())
+      throw InputError(
+          fmt::format("{}/walls: the group cannot be opened; the file is damaged", where));
+    for (const auto& name : h5::member_names(walls.get())) {
+      const std::string at = fmt::format("{}/walls/{}", where, name);
+      auto w = h5::open_group(walls.get(), name);
+      if (!w.valid())
+        throw InputError(fmt::format("{}: the group cannot be opened; the file is damaged", at));
+      WallContacts::Wall wall;
+      wall.name = h5::read_attr_string(w.get(), "name", at).value_or(name);
+      wall.kind = h5::read_attr_string(w.get(), "kind", at).value_or("");
+      wall.material = h5::read_attr_string(w.get(), "material", at).value_or("");
+      c.walls.push_back(std::move(wall));
+    }
+  }
+  const auto ws = h5::shape(g.get(), "wall");
+  if (ws.size() != 1)
+    throw InputError(fmt::format(
+        "{}: dataset 'wall' is {} (expected M); the file is damaged or was not written by "
+        "silosense",
+        where, shape_text(ws)));
+  const hsize_t m = ws[0];
+  for (const auto& [name, cols] : {std::pair{"particle_id", 1}, std::pair{"point", 3},
+                                   std::pair{"force", 3}, std::pair{"split", 3}}) {
+    const auto sh = h5::shape(g.get(), name);
+    const bool ok = cols == 1 ? (sh.size() == 1 && sh[0] == m)
+                              : (sh.size() == 2 && sh[0] == m && sh[1] == hsize_t(cols));
+    if (!ok)
+      throw InputError(fmt::format(
+          "{}: dataset '{}' is {} (expected {}{}); the file is damaged or was not written by "
+          "silosense",
+          where, name, shape_text(sh), m, cols == 1 ? "" : "x3"));
+  }
+  c.wall = h5::read_ints(g.get(), "wall", where);
+  c.particle_id = h5::read_ints(g.get(), "particle_id", where);
+  c.point = to_vec3(h5::read_doubles(g.get(), "point", where));
+  c.force = to_vec3(h5::read_doubles(g.get(), "force", where));
+  c.split = to_vec3(h5::read_doubles(g.get(), "split", where));
+  if (c.wall.size() != m || c.particle_id.size() != m || c.point.size() != m ||
+      c.force.size() != m || c.split.size() != m)
+    throw InputError(
+        fmt::format("{}: datasets changed size while read; the file is damaged", where));
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.wall[k] < 0 || static_cast<std::size_t>(c.wall[k]) >= c.walls.size())
+      throw InputError(fmt::format(
+          "{}: contact {} names wall {} (dataset 'wall'), but the frame lists {} walls; the file "
+          "is damaged",
+          where, k, c.wall[k], c.walls.size()));
+    for (const auto& [v, dataset, limit] :
+         {std::tuple{&c.point[k], "point", kMaxLength_m}, std::tuple{&c.force[k], "force", kMaxForce_N},
+          std::tuple{&c.split[k], "split", kMaxForce_N}})
+      for (double x : *v)
+        if (!std::isfinite(x) || std::abs(x) > limit)
+          throw InputError(fmt::format(
+              "{}: contact {} has a non-finite value or one beyond {:g} ({}, {}, {} in dataset "
+              "'{}'); the file is damaged",
+              where, k, limit, (*v)[0], (*v)[1], (*v)[2], dataset));
+  }
+  return c;
 }
 
 }  // namespace
@@ -233,6 +306,7 @@ void SnapshotReader::open(const std::string& path) {
     // damage, which reading the frame reports.
     if (k + 1 == names.size() && cut_off(g.get())) continue;
     m.particle_count = s.size() == 1 ? s[0] : 0;
+    m.has_wall_contacts = h5::exists(g.get(), "wall_contacts");
     impl_->frames.push_back(m);
   }
 }
@@ -303,6 +377,7 @@ Frame SnapshotReader::frame(std::size_t index) const {
             "dataset '{}'); the file is damaged",
             where, i, fr.id[i], kMaxSpeed_m_s, (*v)[0], (*v)[1], (*v)[2], dataset));
   }
+  if (m.has_wall_contacts) fr.wall_contacts = read_wall_contacts(g.get(), where);
   return fr;
 }
 

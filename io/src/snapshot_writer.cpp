@@ -48,6 +48,34 @@ void write_materials(hid_t file, const std::vector<MaterialRecord>& materials) {
   }
 }
 
+const double* flat(const std::vector<Vec3>& v) {
+  // std::array<double, 3> is three contiguous doubles; an empty frame (the end of a discharge)
+  // passes a null pointer with zero rows.
+  return v.empty() ? nullptr : reinterpret_cast<const double*>(v.data());
+}
+
+// /frames/NNNNNN/wall_contacts. Written before the frame's particle datasets, so that a frame
+// cut off while it is written lacks at least 'id' and is skipped as cut off by the reader.
+void write_wall_contacts(hid_t frame, const WallContacts& c) {
+  const std::size_t m = c.size();
+  if (c.particle_id.size() != m || c.point.size() != m || c.force.size() != m ||
+      c.split.size() != m)
+    throw RuntimeFailure("internal: wall contact arrays of unequal length");
+  auto g = h5::create_group(frame, "wall_contacts");
+  auto walls = h5::create_group(g.get(), "walls");
+  for (std::size_t k = 0; k < c.walls.size(); ++k) {
+    auto w = h5::create_group(walls.get(), fmt::format("{:03d}", k));
+    h5::write_attr(w.get(), "name", c.walls[k].name);
+    h5::write_attr(w.get(), "kind", c.walls[k].kind);
+    h5::write_attr(w.get(), "material", c.walls[k].material);
+  }
+  h5::write_ints(g.get(), "wall", c.wall.data(), m);
+  h5::write_ints(g.get(), "particle_id", c.particle_id.data(), m);
+  h5::write_doubles(g.get(), "point", flat(c.point), m, 3);
+  h5::write_doubles(g.get(), "force", flat(c.force), m, 3);
+  h5::write_doubles(g.get(), "split", flat(c.split), m, 3);
+}
+
 void create_history(hid_t file) {
   auto g = h5::create_group(file, "history");
   for (const char* name :
@@ -198,12 +226,8 @@ void SnapshotWriter::write_frame(const Frame& frame) {
     h5::write_attr(g.get(), "time_s", frame.time_s);
     h5::write_attr(g.get(), "step", frame.step);
     h5::write_attr(g.get(), "discharged_mass_kg", frame.discharged_mass_kg);
+    if (frame.wall_contacts) write_wall_contacts(g.get(), *frame.wall_contacts);
     h5::write_ints(g.get(), "id", frame.id.data(), n);
-    // std::array<double, 3> is three contiguous doubles; an empty frame (the end of a discharge)
-    // passes a null pointer with zero rows.
-    auto flat = [](const std::vector<Vec3>& v) {
-      return v.empty() ? nullptr : reinterpret_cast<const double*>(v.data());
-    };
     h5::write_doubles(g.get(), "position", flat(frame.position), n, 3);
     h5::write_doubles(g.get(), "radius", frame.radius.data(), n, 0);
     h5::write_doubles(g.get(), "velocity", flat(frame.velocity), n, 3);

@@ -124,7 +124,12 @@ class Engine {
   // The particle count summed over every step taken: the work a throughput figure divides.
   double particle_steps() const;
 
+  // The particles' state with the wall contacts (wall_contacts()).
   io::Frame frame() const;
+  // Every touching grain-wall contact, in store order (thread-independent), with the force the
+  // grain exerts on the wall as the last force evaluation left it (io::WallContacts). Reads the
+  // contact slots only: taking it does not change the run.
+  io::WallContacts wall_contacts() const;
   io::HistorySample history_sample() const;
 
   // Checkpoints: the whole dynamic state (particles in store order, neighbour lists with their

@@ -14,7 +14,9 @@ using Vec3 = std::array<double, 3>;
 
 inline constexpr const char* kSnapshotFormat = "silosense-snapshots";
 // Version 2: strings are fixed-length (version 1 wrote variable-length ones, still read).
-inline constexpr int kSnapshotVersion = 2;
+// Version 3: a frame may hold its wall contacts (/frames/NNNNNN/wall_contacts); versions 1 and 2,
+// which have none, are still read.
+inline constexpr int kSnapshotVersion = 3;
 
 // An opening in the silo floor. Coordinates are in the silo frame: axis at x = y = 0, floor at
 // z = floor_z_m.
@@ -63,6 +65,31 @@ struct FrameMeta {
   std::int64_t step = 0;
   double discharged_mass_kg = 0.0;
   std::size_t particle_count = 0;
+  bool has_wall_contacts = false;  // the frame holds /wall_contacts
+};
+
+// The grains' contacts with the walls at one frame (docs/formats.md, "Wall contacts"), one row
+// per touching grain-wall pair, in the engine's store order. Forces are those the grain exerts on
+// the wall [N]. `split` gives them in the wall's frame at the contact point: (normal, shear_v,
+// shear_t), normal along the unit normal m pointing into the wall (> 0 presses on it); for a wall
+// that is not horizontal (a cylinder) shear_t along t = z x m (for the silo wall the tangential
+// direction, counter-clockwise seen from above) and shear_v along m x t (upwards); for a
+// horizontal wall (the floor) shear_v along x and shear_t along y.
+struct WallContacts {
+  struct Wall {
+    std::string name;      // the wall's name ("wall": the silo's cylinder, "floor")
+    std::string kind;      // "plane", "polygon", "cylinder" or "floor"
+    std::string material;  // the wall's material (its friction with the grains' gives mu_w)
+  };
+  std::vector<Wall> walls;            // every wall of the engine, active or not
+  std::vector<std::int64_t> wall;     // per contact: index into walls
+  std::vector<std::int64_t> particle_id;
+  std::vector<Vec3> point;  // contact point (x, y, z) [m], on the wall's surface
+  std::vector<Vec3> force;  // force on the wall (x, y, z) [N]
+  std::vector<Vec3> split;  // (normal, shear_v, shear_t) [N], as above
+  std::size_t size() const { return wall.size(); }
+  // The index of the wall called `name`, or nullopt.
+  std::optional<std::size_t> find(const std::string& name) const;
 };
 
 struct Frame {
@@ -74,6 +101,8 @@ struct Frame {
   std::vector<double> radius;
   std::vector<Vec3> velocity;
   std::vector<Vec3> angular_velocity;
+  // Recorded by the DEM engine from format version 3 on; absent in older files and imports.
+  std::optional<WallContacts> wall_contacts;
   std::size_t size() const { return id.size(); }
 };
 
