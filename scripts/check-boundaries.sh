@@ -3,12 +3,13 @@
 # or when a stage reaches against the one-way flow of docs/ARCHITECTURE.md:
 #   io -> dem -> scenario -> surface -> optimize -> calibrate, inventory -> report -> apps
 # (ensemble uses io and scenario only: it expands scenarios and runs the binary on them).
-# (surface, optimize and report read files and io values, never the engine or its drivers).
+# (surface, optimize and report read files and io values, never the engine or its drivers;
+# flow reads run files through io only).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 status=0
-modules=(io dem scenario ensemble surface optimize calibrate inventory report)
+modules=(io dem scenario ensemble surface optimize calibrate inventory flow report)
 for m in "${modules[@]}"; do
   for sub in include src; do
     [[ -d $m/$sub ]] || { echo "boundary: module $m has no $m/$sub/" >&2; status=1; }
@@ -45,5 +46,6 @@ allow surface io
 allow optimize io surface
 allow calibrate io dem scenario surface optimize
 allow inventory io surface optimize
-allow report io surface optimize inventory
+allow flow io
+allow report io surface optimize inventory flow
 exit $status

@@ -1,6 +1,6 @@
 include(${PROJECT_SOURCE_DIR}/cmake/Testing.cmake)
 # Each module's tests live in their own folder and register with silosense_test().
-foreach(dir io dem scenario ensemble surface optimize calibrate inventory report apps
+foreach(dir io dem scenario ensemble surface optimize calibrate inventory flow report apps
     reliability fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -27,6 +27,7 @@ void add_calibrate_command(CLI::App& app, CommandAction& action);
 void add_ensemble_command(CLI::App& app, CommandAction& action);
 void add_inventory_command(CLI::App& app, CommandAction& action);
 void add_readings_command(CLI::App& app, CommandAction& action);
+void add_flow_command(CLI::App& app, CommandAction& action);
 
 // For a subcommand whose issue has not landed: says so on stderr, returns kExitFailure.
 int not_yet_available(const char* command, const char* issue);

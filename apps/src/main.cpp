@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add_ensemble_command(app, action);
   add_inventory_command(app, action);
   add_readings_command(app, action);
+  add_flow_command(app, action);
 
   try {
     app.parse(argc, argv);
