@@ -415,6 +415,18 @@ io::Frame seed_frame(std::size_t n, double t) {
     f.velocity.push_back({d, 2 * d, -t});
     f.angular_velocity.push_back({-d, 0.5, 3.0});
   }
+  // Wall contacts (version 3): one on the cylinder per grain, one on the floor.
+  io::WallContacts c;
+  c.walls = {{"wall", "cylinder", "steel"}, {"floor", "floor", "steel"}};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = static_cast<double>(i);
+    c.wall.push_back(i % 2 == 0 ? 0 : 1);
+    c.particle_id.push_back(static_cast<std::int64_t>(100 + i));
+    c.point.push_back({0.3, 0.0, 0.01 * d});
+    c.force.push_back({1.0 + d, 0.0, -0.5});
+    c.split.push_back({1.0 + d, -0.5, 0.0});
+  }
+  f.wall_contacts = c;
   return f;
 }
 

@@ -2,7 +2,7 @@
 # silosense binary; each case a ctest test named Reliability/AREA.Case/NAME.
 silosense_test(reliability_matrix_test
                SOURCES matrix.cpp cases_outputs.cpp cases_checkpoint.cpp cases_text.cpp
-                       cases_cli.cpp cases_hdf5.cpp cases_runaway.cpp
+                       cases_cli.cpp cases_hdf5.cpp cases_runaway.cpp cases_flow.cpp
                LIBS fmt::fmt nlohmann_json::nlohmann_json LABEL unit)
 if(TARGET reliability_matrix_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(reliability_matrix_test silosense)
