@@ -70,14 +70,14 @@ int run_flow(const FlowArgs& a) {
                             flow::flow_json(r), "the flow diagnostics");
   flow::write_flow_csvs(r, a.output);
 
-  fmt::print("{}: {} frames, silo radius {:g} m, grain diameter {:.4g} m\n", a.run,
-             r.frames.size(), r.run.silo.radius_m, r.run.mean_diameter_m);
+  fmt::print("{}: {} frames, silo radius {:g} m, grain diameter {:.4g} m\n", a.run, r.frames.size(),
+             r.run.silo.radius_m, r.run.mean_diameter_m);
   fmt::print("{:>6} {:>8} {:>8} {:>9} {:>7} {:>9} {:>8} {:>7} {:>9} {:>8}\n", "frame", "time_s",
              "bed_m", "outlet_m/s", "MFI", "pattern", "stag_%", "angle", "Janssen_K", "sat_kPa");
   for (const auto& f : r.frames) {
     const bool jk = f.wall && f.wall->janssen.ok;
-    fmt::print("{:>6} {:>8.3f} {:>8.3f} {:>9.3f} {:>7} {:>9} {:>8.1f} {:>7} {:>9} {:>8}\n",
-               f.frame, f.time_s, f.bed_height_m, f.outlet_speed_m_s,
+    fmt::print("{:>6} {:>8.3f} {:>8.3f} {:>9.3f} {:>7} {:>9} {:>8.1f} {:>7} {:>9} {:>8}\n", f.frame,
+               f.time_s, f.bed_height_m, f.outlet_speed_m_s,
                fmt_or_dash(f.mass_flow_index, "{:.3f}"), f.pattern, 100.0 * f.stagnant.fraction,
                fmt_or_dash(f.stagnant.angle_deg, "{:.1f}"),
                jk ? fmt::format("{:.3f}", f.wall->janssen.k) : std::string("-"),
@@ -90,11 +90,11 @@ int run_flow(const FlowArgs& a) {
         reader.info().format_version);
   if (r.discharge) {
     const auto& d = *r.discharge;
-    fmt::print("discharge: measured {} kg/s, Beverloo {:.4g} kg/s (C = {:g}, k = {:g}, D_h = {:.4g} "
-               "m, rho_b = {:.4g} kg/m3, d = {:.4g} m)\n",
-               d.measured ? fmt::format("{:.4g}", d.measured_kg_s) : std::string("-"),
-               d.beverloo_kg_s, d.c, d.k, d.hydraulic_diameter_m, d.bulk_density_kg_m3,
-               d.grain_diameter_m);
+    fmt::print(
+        "discharge: measured {} kg/s, Beverloo {:.4g} kg/s (C = {:g}, k = {:g}, D_h = {:.4g} "
+        "m, rho_b = {:.4g} kg/m3, d = {:.4g} m)\n",
+        d.measured ? fmt::format("{:.4g}", d.measured_kg_s) : std::string("-"), d.beverloo_kg_s,
+        d.c, d.k, d.hydraulic_diameter_m, d.bulk_density_kg_m3, d.grain_diameter_m);
   }
   fmt::print("wrote {}/flow.json and its CSVs\n", a.output);
   return kExitOk;

@@ -59,6 +59,8 @@ void add_report_command(CLI::App& app, CommandAction& action) {
   cmd->add_option("--layouts", args->layouts, "layouts.json written by `silosense optimize`");
   cmd->add_option("--inventory", args->options.inventories,
                   "Inventory JSON (`silosense inventory --json`): a section each");
+  cmd->add_option("--flow", args->options.flow_runs,
+                  "Run file (RUN.h5) whose flow gets a section (docs/flow.md); repeatable");
   cmd->add_option("-o,--out", o.out_dir, "Output folder (index.html, report.md, tables/, plots/)")
       ->required();
   cmd->add_option("--title", o.title, "Page title")->capture_default_str();

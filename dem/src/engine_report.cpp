@@ -208,8 +208,8 @@ io::WallContacts Engine::wall_contacts() const {
     const PreparedWall& wall = s.walls[w];
     const char* kind = wall.is_cylinder() ? "cylinder"
                        : wall.is_plane()  ? "plane"
-                       : wall.is_floor()   ? "floor"
-                                                                  : "polygon";
+                       : wall.is_floor()  ? "floor"
+                                          : "polygon";
     c.walls.push_back(
         {s.wall_names[w], kind, s.materials[static_cast<std::size_t>(s.wall_material[w])].name});
   }

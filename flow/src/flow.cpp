@@ -66,8 +66,8 @@ void FlowOptions::validate() const {
         std::pair{"--slab", section_slab_m}, std::pair{"--wall-layer", wall_layer_m},
         std::pair{"--axis-core", axis_core_m}, std::pair{"--stress-band", stress_band_m}})
     if (!(v >= 0.0 && v < 1e3))
-      p.add(fmt::format("{} {}: must be a length in [0, 1000) m (0: from the grain size)", name,
-                        v));
+      p.add(
+          fmt::format("{} {}: must be a length in [0, 1000) m (0: from the grain size)", name, v));
   if (!(mass_flow_index_threshold > 0.0 && mass_flow_index_threshold < 1.0))
     p.add(fmt::format("--mfi-threshold {}: must be in (0, 1)", mass_flow_index_threshold));
   if (!(stagnant_fraction > 0.0 && stagnant_fraction < 1.0))
@@ -273,8 +273,8 @@ FrameFlow analyse_frame(const io::Frame& fr, std::size_t index, const RunContext
       const auto& p = fr.position[i];
       if (std::abs(-s.dir_y * p[0] + s.dir_x * p[1]) > 0.5 * L.slab) continue;
       const double u = s.dir_x * p[0] + s.dir_y * p[1];
-      const auto iu = static_cast<std::size_t>(std::clamp((u - s.u0_m) / L.cell, 0.0,
-                                                          static_cast<double>(s.nu - 1)));
+      const auto iu = static_cast<std::size_t>(
+          std::clamp((u - s.u0_m) / L.cell, 0.0, static_cast<double>(s.nu - 1)));
       const double zc = (p[2] - s.z0_m) / L.cell;
       if (zc >= static_cast<double>(s.nz)) continue;
       const auto iz = static_cast<std::size_t>(std::max(0.0, zc));
@@ -303,8 +303,8 @@ FrameFlow analyse_frame(const io::Frame& fr, std::size_t index, const RunContext
         const double sp = std::hypot(fr.velocity[i][0], fr.velocity[i][1], fr.velocity[i][2]);
         const bool stagnant = sp < z.threshold_m_s;
         z.grains += stagnant;
-        const auto is = std::min(ns - 1, static_cast<std::size_t>(std::hypot(p[0] - cx, p[1] - cy) /
-                                                                  L.band));
+        const auto is =
+            std::min(ns - 1, static_cast<std::size_t>(std::hypot(p[0] - cx, p[1] - cy) / L.band));
         const double zc = (p[2] - floor) / L.band;
         if (zc >= static_cast<double>(nz)) continue;
         const auto iz = static_cast<std::size_t>(zc);
@@ -346,9 +346,8 @@ FrameFlow analyse_frame(const io::Frame& fr, std::size_t index, const RunContext
     WallStress ws;
     const auto wall = wc.find("wall");
     const auto floor_wall = wc.find("floor");
-    const auto nb =
-        static_cast<std::size_t>(std::ceil(std::max(H + L.stress_band, L.stress_band) /
-                                           L.stress_band));
+    const auto nb = static_cast<std::size_t>(
+        std::ceil(std::max(H + L.stress_band, L.stress_band) / L.stress_band));
     for (std::size_t b = 0; b < nb; ++b) {
       WallStressBand band;
       band.z_lo_m = floor + static_cast<double>(b) * L.stress_band;
@@ -414,8 +413,8 @@ FlowResult analyse_run(const std::string& run_file, const FlowOptions& options,
         fmt::format("{}: holds no frames; run the scenario to its discharge first", run_file));
   for (std::size_t k : frames)
     if (k >= reader.frame_count())
-      throw io::InputError(fmt::format("--frames {}: {} has frames 0 to {}", k, run_file,
-                                       reader.frame_count() - 1));
+      throw io::InputError(
+          fmt::format("--frames {}: {} has frames 0 to {}", k, run_file, reader.frame_count() - 1));
   FlowResult r;
   r.run_file = run_file;
   r.options = options;

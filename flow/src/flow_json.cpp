@@ -95,18 +95,18 @@ std::string flow_json(const FlowResult& r) {
   j["frames"] = frames;
   if (r.discharge) {
     const DischargeComparison& d = *r.discharge;
-    j["discharge"] = {{"measured_kg_s", d.measured ? num(d.measured_kg_s) : json(nullptr)},
-                      {"measured_from_s", d.measured ? num(d.from_s) : json(nullptr)},
-                      {"measured_to_s", d.measured ? num(d.to_s) : json(nullptr)},
-                      {"beverloo_kg_s", num(d.beverloo_kg_s)},
-                      {"beverloo_c", num(d.c)},
-                      {"beverloo_k", num(d.k)},
-                      {"hydraulic_diameter_m", num(d.hydraulic_diameter_m)},
-                      {"bulk_density_kg_m3", num(d.bulk_density_kg_m3)},
-                      {"grain_diameter_m", num(d.grain_diameter_m)},
-                      {"ratio", d.measured && d.beverloo_kg_s > 0.0
-                                    ? num(d.measured_kg_s / d.beverloo_kg_s)
-                                    : json(nullptr)}};
+    j["discharge"] = {
+        {"measured_kg_s", d.measured ? num(d.measured_kg_s) : json(nullptr)},
+        {"measured_from_s", d.measured ? num(d.from_s) : json(nullptr)},
+        {"measured_to_s", d.measured ? num(d.to_s) : json(nullptr)},
+        {"beverloo_kg_s", num(d.beverloo_kg_s)},
+        {"beverloo_c", num(d.c)},
+        {"beverloo_k", num(d.k)},
+        {"hydraulic_diameter_m", num(d.hydraulic_diameter_m)},
+        {"bulk_density_kg_m3", num(d.bulk_density_kg_m3)},
+        {"grain_diameter_m", num(d.grain_diameter_m)},
+        {"ratio", d.measured && d.beverloo_kg_s > 0.0 ? num(d.measured_kg_s / d.beverloo_kg_s)
+                                                      : json(nullptr)}};
   } else {
     j["discharge"] = nullptr;
   }

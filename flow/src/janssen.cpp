@@ -6,8 +6,7 @@
 namespace silosense::flow {
 
 JanssenFit fit_janssen(const std::vector<WallStressBand>& bands, double bed_height_m,
-                       double diameter_m, double bulk_density_kg_m3, double mu_w,
-                       double min_z_m) {
+                       double diameter_m, double bulk_density_kg_m3, double mu_w, double min_z_m) {
   JanssenFit fit;
   fit.mu_w = mu_w;
   fit.bulk_density_kg_m3 = bulk_density_kg_m3;
@@ -25,8 +24,7 @@ JanssenFit fit_janssen(const std::vector<WallStressBand>& bands, double bed_heig
   auto sse = [&](double k) {
     double s = 0.0;
     for (const auto& [z, sigma] : points) {
-      const double e =
-          sigma - janssen_pa(z, bed_height_m, diameter_m, bulk_density_kg_m3, mu_w, k);
+      const double e = sigma - janssen_pa(z, bed_height_m, diameter_m, bulk_density_kg_m3, mu_w, k);
       s += e * e;
     }
     return s;

@@ -179,9 +179,9 @@ WallContacts read_wall_contacts(hid_t frame, const std::string& frame_where) {
           "{}: contact {} names wall {} (dataset 'wall'), but the frame lists {} walls; the file "
           "is damaged",
           where, k, c.wall[k], c.walls.size()));
-    for (const auto& [v, dataset, limit] :
-         {std::tuple{&c.point[k], "point", kMaxLength_m}, std::tuple{&c.force[k], "force", kMaxForce_N},
-          std::tuple{&c.split[k], "split", kMaxForce_N}})
+    for (const auto& [v, dataset, limit] : {std::tuple{&c.point[k], "point", kMaxLength_m},
+                                            std::tuple{&c.force[k], "force", kMaxForce_N},
+                                            std::tuple{&c.split[k], "split", kMaxForce_N}})
       for (double x : *v)
         if (!std::isfinite(x) || std::abs(x) > limit)
           throw InputError(fmt::format(

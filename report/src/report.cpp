@@ -6,13 +6,17 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "document.h"
 #include "figures.h"
+#include "figures_flow.h"
 #include "report_data.h"
 #include "report_tables.h"
 #include "report_text.h"
+#include "silosense/flow/flow.h"
 #include "silosense/io/json_reader.h"
+#include "silosense/io/snapshot_file.h"
 #include "silosense/io/version.h"
 #include "silosense/report/inventory_figure.h"
 
@@ -156,6 +160,96 @@ void inventory_section(B& b, const std::string& path, std::size_t index) {
   }
 }
 
+// One section per --flow run: the flow diagnostics of docs/flow.md for the settled bed and a
+// frame in the middle of the discharge, and the discharge rate beside Beverloo.
+template <class B>
+void flow_section(B& b, const std::string& path, std::size_t index, const ReportOptions& o) {
+  const flow::FlowResult r = flow::analyse_run(path, flow::FlowOptions{});
+  Document& doc = b.doc();
+  const std::string tag = fmt::format("flow_{}", index + 1);
+  doc.heading(2, fmt::format("Flow in {}", fs::path(path).filename().string()),
+              fmt::format("flow-{}", index + 1));
+  // The discharge frame shown: the one closest to half of the mass the run discharged.
+  const double total = r.frames.back().discharged_mass_kg;
+  std::size_t mid = r.frames.size() - 1;
+  for (std::size_t k = 1; k < r.frames.size(); ++k)
+    if (std::abs(r.frames[k].discharged_mass_kg - 0.5 * total) <
+        std::abs(r.frames[mid].discharged_mass_kg - 0.5 * total))
+      mid = k;
+  const flow::FrameFlow& f = r.frames[mid];
+  std::size_t mass = 0, funnel = 0, expanded = 0;
+  for (const auto& x : r.frames) {
+    mass += x.pattern == "mass";
+    funnel += x.pattern == "funnel";
+    expanded += x.pattern == "expanded";
+  }
+  const std::string verdict = mass >= funnel && mass >= expanded
+                                  ? "mass flow"
+                                  : (expanded > funnel ? "expanded flow" : "funnel flow");
+  doc.paragraph(fmt::format(
+      "From `{}`: {} frames. Mass-flow index MFI = v_wall / v_axis (mean |vz| within 2 d of the "
+      "wall over that within 2 d of the axis, at 0.2 to 0.8 of the bed height; Ketterhagen et "
+      "al., Powder Technol. 195, 2009; mass flow at MFI >= {:.1f}): **{}** in the middle of the "
+      "discharge (frame {}, t = {:.2f} s: {}). Verdict over the discharge frames: **{}** ({} "
+      "mass, {} expanded, {} funnel). Stagnant zone: {:.0f} % of the grains{}.",
+      path, r.frames.size(), r.options.mass_flow_index_threshold,
+      std::isfinite(f.mass_flow_index) ? fmt::format("{:.2f}", f.mass_flow_index) : "-", f.frame,
+      f.time_s, f.pattern, verdict, mass, expanded, funnel, 100.0 * f.stagnant.fraction,
+      std::isfinite(f.stagnant.angle_deg)
+          ? fmt::format(", boundary at {:.0f} deg to the horizontal", f.stagnant.angle_deg)
+          : std::string()));
+  b.figure(flow_section_figure(r, mid, tag + "_section"));
+  if (r.wall_contacts) {
+    b.figure(wall_stress_figure(r, 0, mid, tag + "_wall"));
+  } else {
+    doc.paragraph(
+        "Wall stresses: not available (the run file holds no wall contacts; they are recorded "
+        "from snapshot format version 3 on).");
+  }
+  Table t{tag + "_frames",
+          "Flow by frame",
+          "Per frame: mass-flow index (smallest over the heights) and the pattern it implies, the "
+          "stagnant zone, and the wall's Janssen fit with the overpressure against the settled "
+          "bed (frame 0).",
+          {{"frame", "", ""},
+           {"t", "s", ""},
+           {"discharged", "kg", ""},
+           {"MFI", "", ""},
+           {"pattern", "", ""},
+           {"stagnant", "%", ""},
+           {"angle", "deg", ""},
+           {"K", "", "Janssen"},
+           {"saturation", "kPa", "Janssen"},
+           {"overpressure", "", "Janssen"}},
+          {}};
+  for (const auto& x : r.frames) {
+    const bool jk = x.wall && x.wall->janssen.ok;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    t.add_row({Cell::integer(static_cast<long long>(x.frame)), Cell::num(x.time_s, 2),
+               Cell::num(x.discharged_mass_kg, 2), Cell::num(x.mass_flow_index, 2),
+               Cell::str(x.pattern), Cell::num(100.0 * x.stagnant.fraction, 0),
+               Cell::num(x.stagnant.angle_deg, 0), Cell::num(jk ? x.wall->janssen.k : nan, 2),
+               Cell::num(jk ? 1e-3 * x.wall->janssen.saturation_pa : nan, 2),
+               Cell::num(x.overpressure_max.value_or(nan), 2)});
+  }
+  b.table(std::move(t));
+  const io::SnapshotReader reader(path);
+  const auto history = reader.history();
+  const BeverlooEstimate est = beverloo_estimate(r.run.silo.gates, r.settled_bulk_density_kg_m3,
+                                                 r.run.mean_diameter_m, o.beverloo);
+  const auto measured = measured_rate(history, est.open_time_s);
+  doc.paragraph(fmt::format(
+      "Discharge rate: measured {} kg/s (slope of the mass inside between 20 % and 80 % of the "
+      "discharged mass), Beverloo {:.3f} kg/s (C = {:g}, k = {:g}, D_h = {:.3f} m, rho_b = "
+      "{:.0f} kg/m^3, d = {:.4f} m){}.",
+      measured ? fmt::format("{:.3f}", measured->rate_kg_s) : std::string("-"), est.rate_kg_s,
+      o.beverloo.c, o.beverloo.k, est.hydraulic_diameter_m, r.settled_bulk_density_kg_m3,
+      r.run.mean_diameter_m,
+      measured && est.rate_kg_s > 0.0
+          ? fmt::format(": ratio {:.2f}", measured->rate_kg_s / est.rate_kg_s)
+          : std::string()));
+}
+
 }  // namespace
 
 io::Problems ReportOptions::check() const {
@@ -168,6 +262,8 @@ io::Problems ReportOptions::check() const {
     p.add(fmt::format("--layouts {} does not exist", *layouts_json));
   for (const auto& f : inventories)
     if (!fs::exists(f)) p.add(fmt::format("--inventory {} does not exist", f));
+  for (const auto& f : flow_runs)
+    if (!fs::exists(f)) p.add(fmt::format("--flow {} does not exist", f));
   if (out_dir.empty()) p.add("-o: give the output folder");
   if (random_draws < 0) p.add(fmt::format("--random-draws {} must be >= 0", random_draws));
   if (max_map_snapshots < 1) p.add(fmt::format("--maps {} must be >= 1", max_map_snapshots));
@@ -210,6 +306,8 @@ ReportSummary write_report(const ReportOptions& options) {
   }
   for (std::size_t i = 0; i < options.inventories.size(); ++i)
     inventory_section(b, options.inventories[i], i);
+  for (std::size_t i = 0; i < options.flow_runs.size(); ++i)
+    flow_section(b, options.flow_runs[i], i, options);
   doc.heading(2, "Scenarios", "scenarios");
   doc.paragraph(fmt::format(
       "{} scenario(s), {} snapshots in all, silo radius R = {:.3f} m, capacity {:.3f} m^3.",

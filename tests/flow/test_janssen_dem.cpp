@@ -108,10 +108,11 @@ TEST(JanssenDem, SettledColumnFollowsJanssen) {
     break;
   }
   EXPECT_NEAR(sigma_deep / janssen_deep, 1.0, 0.2) << "at z = " << z_deep << " m";
-  std::printf("Janssen column: K = %.4f, mu_w = %.2f, rho_b = %.1f kg/m3, H = %.4f m, "
-              "saturation %.1f Pa (formula %.1f Pa), rms %.1f Pa over %zu bands; %.1f s\n",
-              j.k, j.mu_w, j.bulk_density_kg_m3, j.bed_height_m, j.saturation_pa, sat, j.rms_pa,
-              j.bands, seconds);
+  std::printf(
+      "Janssen column: K = %.4f, mu_w = %.2f, rho_b = %.1f kg/m3, H = %.4f m, "
+      "saturation %.1f Pa (formula %.1f Pa), rms %.1f Pa over %zu bands; %.1f s\n",
+      j.k, j.mu_w, j.bulk_density_kg_m3, j.bed_height_m, j.saturation_pa, sat, j.rms_pa, j.bands,
+      seconds);
   std::filesystem::remove_all(dir);
 }
 

@@ -33,20 +33,20 @@ const char* kAsVersion2 =
 
 std::vector<Case> flow_cases() {
   std::vector<Case> v;
-  v.push_back({.name = "ok_flow_tiny_run",
-               .fixtures = {"tiny.h5"},
-               .args = "flow tiny.h5 -o out --stress",
-               .exit_code = 0,
-               .unchanged = {"tiny.h5"},
-               .check = [](const std::string& dir, const RunResult&) {
-                 const std::string j = file_text(dir + "/out/flow.json");
-                 for (const char* key : {"\"mass_flow_index\"", "\"pattern\"", "\"janssen\"",
-                                         "\"beverloo_kg_s\"", "\"wall_contacts\": true"})
-                   EXPECT_NE(j.find(key), std::string::npos) << key;
-                 for (const char* csv :
-                      {"profiles.csv", "section.csv", "stagnant.csv", "wall_stress.csv"})
-                   EXPECT_TRUE(fs::exists(dir + "/out/" + csv)) << csv;
-               }});
+  v.push_back(
+      {.name = "ok_flow_tiny_run",
+       .fixtures = {"tiny.h5"},
+       .args = "flow tiny.h5 -o out --stress",
+       .exit_code = 0,
+       .unchanged = {"tiny.h5"},
+       .check = [](const std::string& dir, const RunResult&) {
+         const std::string j = file_text(dir + "/out/flow.json");
+         for (const char* key : {"\"mass_flow_index\"", "\"pattern\"", "\"janssen\"",
+                                 "\"beverloo_kg_s\"", "\"wall_contacts\": true"})
+           EXPECT_NE(j.find(key), std::string::npos) << key;
+         for (const char* csv : {"profiles.csv", "section.csv", "stagnant.csv", "wall_stress.csv"})
+           EXPECT_TRUE(fs::exists(dir + "/out/" + csv)) << csv;
+       }});
   v.push_back({.name = "strict_flow_stress_without_wall_contacts",
                .fixtures = {"tiny.h5"},
                .setup = h5py("tiny.h5", kAsVersion2),
@@ -62,8 +62,7 @@ std::vector<Case> flow_cases() {
                .exit_code = 0,
                .absent = {"out/wall_stress.csv"},
                .check = [](const std::string& dir, const RunResult& r) {
-                 EXPECT_NE(r.out.find("wall stresses: not available"), std::string::npos)
-                     << r.out;
+                 EXPECT_NE(r.out.find("wall stresses: not available"), std::string::npos) << r.out;
                  const std::string j = file_text(dir + "/out/flow.json");
                  EXPECT_NE(j.find("\"wall_contacts\": false"), std::string::npos);
                }});

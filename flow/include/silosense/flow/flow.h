@@ -15,25 +15,25 @@ inline constexpr double kGravity_m_s2 = 9.81;
 // The thresholds and bin sizes; a length of 0 means "from the grains": that many mean grain
 // diameters (d), as each comment says.
 struct FlowOptions {
-  int radial_bins = 8;                    // profile bins of width R / radial_bins
+  int radial_bins = 8;  // profile bins of width R / radial_bins
   std::vector<double> height_fractions = {0.2, 0.4, 0.6, 0.8};  // of the bed height at the wall
-  double band_m = 0.0;                    // height band of a profile and of the index: 2 d
-  double section_cell_m = 0.0;            // square cells of the vertical section: 1.5 d
-  double section_slab_m = 0.0;            // slab thickness about the section plane: 2 d
-  double wall_layer_m = 0.0;              // "near the wall": within 2 d of it
-  double axis_core_m = 0.0;               // "on the axis": within 2 d of it
+  double band_m = 0.0;                     // height band of a profile and of the index: 2 d
+  double section_cell_m = 0.0;             // square cells of the vertical section: 1.5 d
+  double section_slab_m = 0.0;             // slab thickness about the section plane: 2 d
+  double wall_layer_m = 0.0;               // "near the wall": within 2 d of it
+  double axis_core_m = 0.0;                // "on the axis": within 2 d of it
   double mass_flow_index_threshold = 0.3;  // MFI >= 0.3: the wall flows (Johanson)
-  double stagnant_fraction = 0.02;        // stagnant: speed below this x the mean outlet speed
-  double stress_band_m = 0.0;             // wall stress bands: 2 d
-  std::optional<double> wall_friction;    // mu_w; default: min(grain, wall) friction
+  double stagnant_fraction = 0.02;         // stagnant: speed below this x the mean outlet speed
+  double stress_band_m = 0.0;              // wall stress bands: 2 d
+  std::optional<double> wall_friction;     // mu_w; default: min(grain, wall) friction
   // Throws io::InputError naming the option when a value is out of range.
   void validate() const;
 };
 
 struct RadialProfile {
-  double z_m = 0.0;     // band centre
-  double band_m = 0.0;  // band thickness
-  std::vector<double> r_edges_m;  // radial_bins + 1
+  double z_m = 0.0;                 // band centre
+  double band_m = 0.0;              // band thickness
+  std::vector<double> r_edges_m;    // radial_bins + 1
   std::vector<double> vz_mean_m_s;  // NaN where a bin is empty
   std::vector<std::size_t> count;
 };
@@ -84,8 +84,8 @@ struct WallStressBand {
 
 struct JanssenFit {
   bool ok = false;
-  double k = 0.0;              // fitted lateral pressure ratio
-  double mu_w = 0.0;           // wall friction used
+  double k = 0.0;     // fitted lateral pressure ratio
+  double mu_w = 0.0;  // wall friction used
   double bulk_density_kg_m3 = 0.0;
   double bed_height_m = 0.0;   // H above the floor: where z is measured from
   double saturation_pa = 0.0;  // rho_b g D / (4 mu_w K)
@@ -103,8 +103,8 @@ struct FrameFlow {
   std::size_t frame = 0;
   double time_s = 0.0;
   double discharged_mass_kg = 0.0;
-  std::size_t grains = 0;        // inside the silo (above the floor)
-  double bed_height_m = 0.0;     // at the wall, above the floor
+  std::size_t grains = 0;         // inside the silo (above the floor)
+  double bed_height_m = 0.0;      // at the wall, above the floor
   double outlet_speed_m_s = 0.0;  // mean |vz| over the open gates; 0 while closed
   // Grains' mass with centres from 2 d above the floor to 2 d below the bed top, over that
   // slab's volume (0 when the bed is lower than 4 d).
@@ -115,7 +115,7 @@ struct FrameFlow {
   double mass_flow_index = 0.0;  // the smallest of `index` (NaN: none)
   std::string pattern;           // "mass", "funnel", "expanded", or "none" (no flow)
   StagnantZone stagnant;
-  std::optional<WallStress> wall;  // without wall contacts in the frame: nullopt
+  std::optional<WallStress> wall;                 // without wall contacts in the frame: nullopt
   std::optional<double> overpressure_max;         // max over bands of sigma / sigma_static
   std::optional<double> overpressure_transition;  // at the stagnant zone's transition height
 };
@@ -144,8 +144,7 @@ double janssen_pa(double z_m, double bed_height_m, double diameter_m, double bul
                   double mu_w, double k);
 // Fits K to the bands (centres between floor + 2 d and H - d) by minimising the squared error.
 JanssenFit fit_janssen(const std::vector<WallStressBand>& bands, double bed_height_m,
-                       double diameter_m, double bulk_density_kg_m3, double mu_w,
-                       double min_z_m);
+                       double diameter_m, double bulk_density_kg_m3, double mu_w, double min_z_m);
 
 // Measured discharge rate against Beverloo's, filled in by the caller (the law lives with the
 // report, which the hopper forms extend).
@@ -165,7 +164,7 @@ struct FlowResult {
   RunContext run;
   FlowOptions options;
   std::vector<FrameFlow> frames;
-  bool wall_contacts = false;  // every analysed frame had them
+  bool wall_contacts = false;               // every analysed frame had them
   double settled_bulk_density_kg_m3 = 0.0;  // of frame 0
   std::optional<DischargeComparison> discharge;
 };

@@ -81,8 +81,8 @@ struct WallContacts {
     std::string kind;      // "plane", "polygon", "cylinder" or "floor"
     std::string material;  // the wall's material (its friction with the grains' gives mu_w)
   };
-  std::vector<Wall> walls;            // every wall of the engine, active or not
-  std::vector<std::int64_t> wall;     // per contact: index into walls
+  std::vector<Wall> walls;         // every wall of the engine, active or not
+  std::vector<std::int64_t> wall;  // per contact: index into walls
   std::vector<std::int64_t> particle_id;
   std::vector<Vec3> point;  // contact point (x, y, z) [m], on the wall's surface
   std::vector<Vec3> force;  // force on the wall (x, y, z) [N]

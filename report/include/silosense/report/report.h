@@ -28,6 +28,9 @@ struct ReportOptions {
   std::optional<std::string> layouts_json;  // `silosense optimize -o layouts.json`
   // Inventories from plant readings (`silosense inventory --json FILE`), one section each.
   std::vector<std::string> inventories;
+  // Run files (RUN.h5) whose flow (docs/flow.md) gets a section each: the velocity section, the
+  // mass-flow index with its verdict, the wall stress beside Janssen, the rate beside Beverloo.
+  std::vector<std::string> flow_runs;
   std::string out_dir;
   // Each discharge turned so its gate lies at theta = 0, as the optimizer's gate frame; a
   // version 2 layouts.json's own frame decides (cmd_report sets it).
