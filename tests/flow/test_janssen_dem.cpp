@@ -2,7 +2,8 @@
 //   sigma_h(z) = rho_b g D / (4 mu_w) (1 - exp(-4 mu_w K (H - z) / D)),
 // with the fitted K inside the range the literature gives for the grains' friction angle and the
 // saturation stress rho_b g D / (4 mu_w K) as the formula gives it. The column: D = 0.16 m,
-// H = 0.36 m (H/D = 2.3), about 3,000 grains of d = 14 mm (D/d = 11), settled on one thread.
+// H = 0.36 m (H/D = 2.3), about 3,000 grains of d = 14 mm (D/d = 11) rained in over the whole
+// cross-section (pluviation: a layered bed, as a silo filled from above) and settled on one thread.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -45,6 +46,7 @@ size_x = 0.06
 size_y = 0.06
 open_at_s = 1000.0
 [fill]
+method = "pluviation"
 material = "grain"
 particles = 3000
 height = 0.40
