@@ -235,7 +235,9 @@ FrameFlow analyse_frame(const io::Frame& fr, std::size_t index, const RunContext
   // The pattern, from the lowest height up: mass flow when the wall flows at every height,
   // expanded when it is still below the threshold low down and reaches it higher up, funnel
   // otherwise; none while no gate is open or nothing leaves.
-  if (!(out.outlet_speed_m_s > 0.0) || !std::isfinite(out.mass_flow_index)) {
+  // No flow: the outlet speed below 5 % of sqrt(g d) (a bed at rest creeps at far less).
+  const bool flowing = out.outlet_speed_m_s >= 0.05 * std::sqrt(kGravity_m_s2 * d);
+  if (!flowing || !std::isfinite(out.mass_flow_index)) {
     out.pattern = "none";
   } else {
     const double thr = o.mass_flow_index_threshold;
@@ -293,10 +295,12 @@ FrameFlow analyse_frame(const io::Frame& fr, std::size_t index, const RunContext
     z.threshold_m_s = o.stagnant_fraction * out.outlet_speed_m_s;
     z.angle_deg = kNaN;
     z.transition_z_m = kNaN;
-    if (out.outlet_speed_m_s > 0.0 && !in.empty()) {
+    // Columns and cells of one grain diameter.
+    const double cw = d;
+    if (flowing && !in.empty()) {
       const double smax = R + std::hypot(cx, cy);
-      const auto ns = static_cast<std::size_t>(std::ceil(smax / L.band));
-      const auto nz = static_cast<std::size_t>(std::ceil(std::max(H, L.band) / L.band));
+      const auto ns = static_cast<std::size_t>(std::ceil(smax / cw));
+      const auto nz = static_cast<std::size_t>(std::ceil(std::max(H, cw) / cw));
       std::vector<std::size_t> slow(ns * nz, 0), all(ns * nz, 0);
       for (std::size_t i : in) {
         const auto& p = fr.position[i];
@@ -304,8 +308,8 @@ FrameFlow analyse_frame(const io::Frame& fr, std::size_t index, const RunContext
         const bool stagnant = sp < z.threshold_m_s;
         z.grains += stagnant;
         const auto is =
-            std::min(ns - 1, static_cast<std::size_t>(std::hypot(p[0] - cx, p[1] - cy) / L.band));
-        const double zc = (p[2] - floor) / L.band;
+            std::min(ns - 1, static_cast<std::size_t>(std::hypot(p[0] - cx, p[1] - cy) / cw));
+        const double zc = (p[2] - floor) / cw;
         if (zc >= static_cast<double>(nz)) continue;
         const auto iz = static_cast<std::size_t>(zc);
         ++all[iz * ns + is];
@@ -317,11 +321,11 @@ FrameFlow analyse_frame(const io::Frame& fr, std::size_t index, const RunContext
         std::size_t top = 0;
         while (top < nz && all[top * ns + is] > 0 && 2 * slow[top * ns + is] >= all[top * ns + is])
           ++top;
-        const double s = (static_cast<double>(is) + 0.5) * L.band;
-        const double h = static_cast<double>(top) * L.band;
+        const double s = (static_cast<double>(is) + 0.5) * cw;
+        const double h = static_cast<double>(top) * cw;
         z.columns.push_back({s, h});
         // Columns stagnant to the top of the bed, or not at all, say nothing of the boundary.
-        if (top == 0 || h >= H - L.band) continue;
+        if (top == 0 || h >= H - 2.0 * cw) continue;
         sx += s;
         sy += h;
         sxx += s * s;

@@ -272,6 +272,7 @@ class SiloDriver {
 
   void frame(double t) {
     io::Frame fr = e_->frame();
+    if (wall_contacts_) fr.wall_contacts = *wall_contacts_;
     fr.time_s = t;
     fr.discharged_mass_kg = discharged();
     writer_.write_frame(fr);
@@ -298,7 +299,14 @@ class SiloDriver {
       const double before = discharged();
       advance_counted(e, sample_dt, rep_);
       const double t = st_.t = e.time_s() - st_.t_open;
-      e.remove_particles_below(exit_z);
+      // Removing grains rebuilds the lists, which clears the contact forces until the next
+      // step: a frame taken before then records the wall contacts of the last force evaluation
+      // (the grains removed, 4 r_max below the floor, touch no wall).
+      io::WallContacts contacts = e.wall_contacts();
+      if (e.remove_particles_below(exit_z) > 0)
+        wall_contacts_ = std::move(contacts);
+      else
+        wall_contacts_.reset();
       const double out = discharged();
       if (out > before) st_.last_exit_t = t;
       const double fraction = sum.initial_mass_kg > 0 ? out / sum.initial_mass_kg : 0.0;
@@ -374,6 +382,7 @@ class SiloDriver {
 
   const SiloScenario& s_;
   io::SnapshotWriter& writer_;
+  std::optional<io::WallContacts> wall_contacts_;  // set while a removal left the forces cleared
   const SiloRunOptions& options_;
   Reporter rep_;
   Rng rng_;
