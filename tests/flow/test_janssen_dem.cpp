@@ -63,8 +63,11 @@ max_time_s = 0.01
 
 // Disabled: on this column (pluviated, settled) the fit gives K = 2.19 with an rms residual of
 // 414 Pa against a saturation stress of 212 Pa, and the radius-expansion fill K = 2.87: the
-// measured wall stress does not have Janssen's shape here, or the measurement or the fit range
-// is wrong. Open until that is understood (run with --gtest_also_run_disabled_tests).
+// bottom bands' wall stress (about 580 Pa) exceeds rho_b g D / (4 mu_w) = 463 Pa, the largest
+// wall stress Janssen allows with the full wall friction mu_w = 0.4 for any K, so the fit runs
+// K up. The wall friction is not fully mobilised in a settled bed: the fit needs the mobilised
+// friction |shear_v| / normal measured at the wall in place of mu_w. Open until then (run with
+// --gtest_also_run_disabled_tests).
 TEST(JanssenDem, DISABLED_SettledColumnFollowsJanssen) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto dir = std::filesystem::temp_directory_path() / "silosense_flow_janssen";
