@@ -89,6 +89,20 @@ PreparedWall::PreparedWall(const WallSpec& spec, std::size_t index, io::Problems
         problems.add(
             fmt::format("{}.holes[{}] needs a positive radius or at least 3 points", where, k));
     }
+  } else if (const auto* cone = std::get_if<ConeWall>(&spec.geometry)) {
+    kind_ = Kind::kCone;
+    cone_ = *cone;
+    if (!(cone_.bottom_radius > 0.0) || !(cone_.top_radius > 0.0))
+      problems.add(where + ": the cone's bottom_radius and top_radius must be > 0");
+    if (!(cone_.z_top > cone_.z_bottom)) problems.add(where + ".z_top must be > z_bottom");
+    // Nested sections: every horizontal circle holds the next lower one's centre side, so a
+    // point inside lies inside exactly one family member (the distance below is then unique).
+    const double shift = std::hypot(cone_.top_x - cone_.bottom_x, cone_.top_y - cone_.bottom_y);
+    if (shift > std::abs(cone_.top_radius - cone_.bottom_radius) + 1e-12)
+      problems.add(fmt::format(
+          "{}: the cone's axis shifts {:.4g} m between its ends, more than the difference of its "
+          "radii ({:.4g} m); the wall would overhang. Move the bottom circle inside the top one",
+          where, shift, std::abs(cone_.top_radius - cone_.bottom_radius)));
   } else {
     kind_ = Kind::kCylinder;
     cylinder_ = std::get<CylinderWall>(spec.geometry);
@@ -132,6 +146,8 @@ WallProximity PreparedWall::proximity(const Vec3& x, double slack) const {
     }
     case Kind::kFloor:
       return floor_proximity(floor_, hole_open_, x);
+    case Kind::kCone:
+      return cone_proximity(x, slack);
     case Kind::kCylinder: {
       if (x.z() < cylinder_.z_min - slack || x.z() > cylinder_.z_max + slack) return out;
       const Vec3 radial(x.x() - cylinder_.center_x, x.y() - cylinder_.center_y, 0.0);
@@ -152,6 +168,13 @@ std::vector<Vec3> PreparedWall::extent_points() const {
       return {};
     case Kind::kPolygon:
       return vertices_;
+    case Kind::kCone: {
+      const auto& c = cone_;
+      const double r = std::max(c.top_radius, c.bottom_radius);
+      const double x0 = std::min(c.top_x, c.bottom_x), x1 = std::max(c.top_x, c.bottom_x);
+      const double y0 = std::min(c.top_y, c.bottom_y), y1 = std::max(c.top_y, c.bottom_y);
+      return {Vec3(x0 - r, y0 - r, c.z_bottom), Vec3(x1 + r, y1 + r, c.z_top)};
+    }
     case Kind::kCylinder: {
       const auto& c = cylinder_;
       return {Vec3(c.center_x - c.radius, c.center_y - c.radius, c.z_min),
@@ -159,6 +182,45 @@ std::vector<Vec3> PreparedWall::extent_points() const {
     }
   }
   return {};
+}
+
+// The section at height z is the circle |(x, y) - c(z)| = r(z), c and r linear in z. With
+// F = |(x, y) - c(z)| - r(z), the distance to the surface is -F / |grad F|: exact for a right
+// cone (F's level sets are parallel cones), and for an oblique one accurate to second order in
+// the distance times the change of wall slope around the axis, far below an overlap for grains
+// small against the hopper. Below z_bottom the rim (the outlet's edge) is the nearest point.
+WallProximity PreparedWall::cone_proximity(const Vec3& x, double slack) const {
+  WallProximity out;
+  const ConeWall& c = cone_;
+  const double height = c.z_top - c.z_bottom;
+  if (x.z() > c.z_top + slack) return out;
+  if (x.z() < c.z_bottom) {
+    const Vec3 radial(x.x() - c.bottom_x, x.y() - c.bottom_y, 0.0);
+    const double rho = radial.norm();
+    const Vec3 u = rho > 0.0 ? Vec3(radial / rho) : Vec3::UnitX();
+    const Vec3 rim(c.bottom_x + c.bottom_radius * u.x(), c.bottom_y + c.bottom_radius * u.y(),
+                   c.z_bottom);
+    const Vec3 d = x - rim;
+    out.near = true;
+    out.distance = d.norm();
+    out.normal = out.distance > 0.0 ? Vec3(d / out.distance) : Vec3(-u);
+    return out;
+  }
+  const double s = (x.z() - c.z_bottom) / height;  // 0 at the bottom, 1 at the top
+  const double dcx = (c.top_x - c.bottom_x) / height, dcy = (c.top_y - c.bottom_y) / height;
+  const double dr = (c.top_radius - c.bottom_radius) / height;
+  const double cx = c.bottom_x + s * (c.top_x - c.bottom_x);
+  const double cy = c.bottom_y + s * (c.top_y - c.bottom_y);
+  const double r = c.bottom_radius + s * (c.top_radius - c.bottom_radius);
+  const Vec3 radial(x.x() - cx, x.y() - cy, 0.0);
+  const double rho = radial.norm();
+  const Vec3 u = rho > 0.0 ? Vec3(radial / rho) : Vec3::UnitX();
+  const Vec3 grad(u.x(), u.y(), -(dcx * u.x() + dcy * u.y()) - dr);
+  const double len = grad.norm();
+  out.near = true;
+  out.distance = (r - rho) / len;
+  out.normal = -grad / len;
+  return out;
 }
 
 std::optional<std::size_t> PreparedWall::hole_index(std::string_view name) const {

@@ -1,5 +1,6 @@
 # DEM tests: unit (API, history, walls, guards) and verification (analytic and published results).
 silosense_test(dem_unit_tests SOURCES engine_unit_test.cpp LIBS silosense::dem fmt::fmt LABEL unit)
+silosense_test(dem_cone_wall_tests SOURCES cone_wall_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_checkpoint_tests SOURCES engine_checkpoint_test.cpp LIBS silosense::dem LABEL unit)
 silosense_test(dem_linear_tests SOURCES linear_contact_test.cpp LIBS silosense::dem LABEL verification)
 silosense_test(dem_hertz_tests SOURCES hertz_chung_ooi_test.cpp LIBS silosense::dem LABEL verification)

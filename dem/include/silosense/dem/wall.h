@@ -4,6 +4,9 @@
 //  - PlaneWall: a half-space boundary; particles live on the side its normal points to.
 //  - PolygonWall: a finite, planar, convex polygon (floor pieces, gates), touched from both sides.
 //  - CylinderWall: a vertical cylinder shell touched from the inside, for z in [z_min, z_max].
+//  - ConeWall: a truncated cone (a hopper) touched from the inside, right or oblique: its
+//    horizontal section at height z is a circle whose centre and radius vary linearly from the
+//    bottom circle at z_bottom to the top circle at z_top.
 #include <array>
 #include <optional>
 #include <string>
@@ -37,6 +40,20 @@ struct CylinderWall {
   double z_max = 0.0;
 };
 
+// Each circle of a ConeWall is (centre x, centre y, radius); the top circle is the wider one in a
+// hopper, but the contact does not need it. A right cone has equal centres. The bottom rim is an
+// edge a grain can touch from below or beside; the top end is open (a cylinder wall meets it).
+struct ConeWall {
+  double bottom_x = 0.0;
+  double bottom_y = 0.0;
+  double bottom_radius = 0.0;
+  double z_bottom = 0.0;
+  double top_x = 0.0;
+  double top_y = 0.0;
+  double top_radius = 0.0;
+  double z_top = 0.0;
+};
+
 // A silo floor: the plane z = z with holes (the gates), each closed until it is opened. One wall
 // rather than pieces tiled around the gates: tiles share edges, and a grain on a seam would feel
 // both. Touched from both sides (a thin plate).
@@ -54,7 +71,7 @@ struct FloorWall {
   std::vector<FloorHole> holes;
 };
 
-using WallGeometry = std::variant<PlaneWall, PolygonWall, CylinderWall, FloorWall>;
+using WallGeometry = std::variant<PlaneWall, PolygonWall, CylinderWall, FloorWall, ConeWall>;
 
 struct WallSpec {
   std::string name;
@@ -76,7 +93,7 @@ class PreparedWall {
   // Checks the geometry (unit normal, planar convex polygon, positive radius) into `problems`.
   PreparedWall(const WallSpec& spec, std::size_t index, io::Problems& problems);
 
-  // `slack` widens the cylinder's height range (neighbour lists look ahead by it).
+  // `slack` widens the cylinder's and cone's height range (neighbour lists look ahead by it).
   WallProximity proximity(const Vec3& x, double slack = 0.0) const;
   // Corners of the wall's extent, for the default domain; none for an infinite plane.
   std::vector<Vec3> extent_points() const;
@@ -113,13 +130,15 @@ class PreparedWall {
   void restore_motion(const io::Checkpoint& in, const std::string& prefix);
 
  private:
-  enum class Kind { kPlane, kPolygon, kCylinder, kFloor };
+  enum class Kind { kPlane, kPolygon, kCylinder, kFloor, kCone };
   Kind kind_ = Kind::kPlane;
   Vec3 point_ = Vec3::Zero();
   Vec3 normal_ = Vec3::UnitZ();
   std::vector<Vec3> vertices_;
   std::vector<Vec3> edge_normals_;  // in the polygon plane, pointing outwards
   CylinderWall cylinder_;
+  ConeWall cone_;
+  WallProximity cone_proximity(const Vec3& x, double slack) const;
   FloorWall floor_;
   std::vector<char> hole_open_;
   Vec3 moving_surface_velocity(const Vec3& x) const;
