@@ -18,6 +18,7 @@
 #include "command.h"
 #include "number_options.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/silo_shape.h"
 #include "silosense/io/json_reader.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/surface/particle_bed.h"
@@ -102,8 +103,20 @@ surface::SensorType sensor_type(const std::string& name) {
   }
 }
 
+// Where a sensor at (x, y) hangs: --mount-height when given, else on the roof: the lid at
+// `lid_m`, or a conical roof of `roof_angle_deg` rising to the axis (io::mount_height_at).
+double roof_mount_m(const SensorsArgs& a, double lid_m, double radius_m, double roof_angle_deg,
+                    double x, double y) {
+  if (a.mount_height_m > 0.0) return a.mount_height_m;
+  io::SiloGeometry roof;
+  roof.radius_m = radius_m;
+  roof.height_m = lid_m;
+  roof.roof_angle_deg = roof_angle_deg;
+  return io::mount_height_at(roof, x, y);
+}
+
 std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double default_mount,
-                                             double radius_m) {
+                                             double radius_m, double roof_angle_deg = 0.0) {
   io::Problems problems;
   std::vector<surface::SensorSpec> specs;
   const surface::SensorType type = sensor_type(a.type);
@@ -115,7 +128,7 @@ std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double defaul
     const auto [r, theta] = *at;
     surface::SensorSpec s = surface::SensorSpec::at_polar(type, r, theta * kDegree);
     s.footprint_radius_m = a.footprint_m;
-    s.mount_height_m = a.mount_height_m > 0.0 ? a.mount_height_m : default_mount;
+    s.mount_height_m = roof_mount_m(a, default_mount, radius_m, roof_angle_deg, s.x_m, s.y_m);
     s.beam_half_angle_rad = a.half_angle_deg * kDegree;
     s.noise = {a.sigma_m, a.bias_m, a.seed + k};  // each sensor its own noise stream
     s.validate(fmt::format("sensor {} (--at {})", k, text), problems);
@@ -127,7 +140,7 @@ std::vector<surface::SensorSpec> parse_specs(const SensorsArgs& a, double defaul
 
 // One scanner per --at, mounted at `mount_m` above the floor.
 std::vector<surface::ScannerSpec> parse_scanners(const SensorsArgs& a, double mount_m,
-                                                 double radius_m) {
+                                                 double radius_m, double roof_angle_deg = 0.0) {
   io::Problems problems;
   std::vector<surface::ScannerSpec> specs;
   if (a.at.empty())
@@ -139,7 +152,7 @@ std::vector<surface::ScannerSpec> parse_scanners(const SensorsArgs& a, double mo
     surface::ScannerSpec s;
     s.x_m = r * std::cos(theta * kDegree);
     s.y_m = r * std::sin(theta * kDegree);
-    s.mount_height_m = mount_m;
+    s.mount_height_m = roof_mount_m(a, mount_m, radius_m, roof_angle_deg, s.x_m, s.y_m);
     s.max_polar_angle_rad = a.max_polar_deg * kDegree;
     s.azimuth_count = a.azimuths;
     s.polar_count = a.rings;
@@ -307,7 +320,8 @@ int run_scanners(const SensorsArgs& a) {
                       "older silosense), so it does not know the silo height: give the "
                       "scanner's --mount-height",
                       a.input));
-    const auto specs = parse_scanners(a, mount, silo ? silo->radius_m : surface_radius(fields));
+    const auto specs = parse_scanners(a, mount, silo ? silo->radius_m : surface_radius(fields),
+                                      silo ? silo->roof_angle_deg : 0.0);
     for (std::size_t i = 0; i < fields.size(); ++i) {
       FrameScans f{fields[i].frame_name, fields[i].time_s, fields[i].reference_volume_m3, {}};
       for (const surface::ScannerSpec& spec : specs)
@@ -322,8 +336,7 @@ int run_scanners(const SensorsArgs& a) {
     throw io::InputError(
         fmt::format("{}: no silo geometry (/silo); the scanner needs the wall", a.input));
   const io::SiloGeometry& silo = *reader.info().silo;
-  const auto specs =
-      parse_scanners(a, a.mount_height_m > 0.0 ? a.mount_height_m : silo.height_m, silo.radius_m);
+  const auto specs = parse_scanners(a, silo.height_m, silo.radius_m, silo.roof_angle_deg);
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const surface::ParticleBed bed(reader.frame(i), silo);
     FrameScans f{reader.frames()[i].name, bed.time_s(), NAN, {}};
@@ -347,7 +360,8 @@ int run_sensors(const SensorsArgs& a) {
                       "older silosense), so it does not know the silo height: give the radar's "
                       "--mount-height",
                       a.input));
-    const auto specs = parse_specs(a, mount, silo ? silo->radius_m : surface_radius(fields));
+    const auto specs = parse_specs(a, mount, silo ? silo->radius_m : surface_radius(fields),
+                                   silo ? silo->roof_angle_deg : 0.0);
     for (std::size_t i = 0; i < fields.size(); ++i) {
       frames.push_back({fields[i].frame_name, fields[i].time_s, fields[i].reference_volume_m3,
                         surface::read_sensors(specs, fields[i], i)});
@@ -360,7 +374,7 @@ int run_sensors(const SensorsArgs& a) {
     throw io::InputError(
         fmt::format("{}: no silo geometry (/silo); sensors need the wall", a.input));
   const io::SiloGeometry& silo = *reader.info().silo;
-  const auto specs = parse_specs(a, silo.height_m, silo.radius_m);
+  const auto specs = parse_specs(a, silo.height_m, silo.radius_m, silo.roof_angle_deg);
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const surface::ParticleBed bed(reader.frame(i), silo);
     frames.push_back(

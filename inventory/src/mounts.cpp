@@ -65,6 +65,7 @@ std::vector<Mount> resolve_mounts(const optimize::Layout& layout, const std::str
       }
       m.noise_m = s->noise_m;
     }
+    m.mount_height_m = silo.mount_height_of(m.name, m.x_m, m.y_m);
     out.push_back(m);
   }
   return out;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "silosense/io/silo_shape.h"
 #include "silosense/io/toml_reader.h"
 
 namespace silosense::inventory {
@@ -26,6 +27,7 @@ void read_silo(io::TableReader& root, SiloFile& f) {
   f.height_m = silo->required_number("height_m", Range::positive(), "m", 1.0);
   f.mount_height_m = silo->optional_number("mount_height_m", Range::positive(), "m");
   f.gate_theta_deg = silo->number("gate_theta_deg", 0.0, Range::closed(-360.0, 360.0), "deg");
+  f.roof_angle_deg = silo->number("roof_angle_deg", 0.0, Range::half_open(0.0, 80.0), "deg");
   silo->finish();
 }
 
@@ -110,6 +112,16 @@ void read_cleaning(io::TableReader& root, SiloFile& f, io::Problems& problems) {
 double SiloFile::mount_height_of(const std::string& name) const {
   if (const SensorMount* s = sensor(name); s && s->mount_height_m) return *s->mount_height_m;
   return mount_height_m.value_or(height_m);
+}
+
+double SiloFile::mount_height_of(const std::string& name, double x_m, double y_m) const {
+  if (const SensorMount* s = sensor(name); s && s->mount_height_m) return *s->mount_height_m;
+  if (mount_height_m) return *mount_height_m;
+  io::SiloGeometry roof;
+  roof.radius_m = radius_m();
+  roof.height_m = height_m;
+  roof.roof_angle_deg = roof_angle_deg;
+  return io::mount_height_at(roof, x_m, y_m);
 }
 
 const SensorMount* SiloFile::sensor(const std::string& name) const {

@@ -55,6 +55,7 @@ SiloGeometry read_silo(hid_t file, const std::string& path) {
   silo.radius_m = number(g.get(), "radius_m", where, 1e-6, kMaxLength_m);
   silo.height_m = number(g.get(), "height_m", where, 1e-6, kMaxLength_m);
   silo.floor_z_m = number(g.get(), "floor_z_m", where, -kMaxLength_m, kMaxLength_m);
+  h5::read_silo_shape(g.get(), where, silo);
   if (h5::exists(g.get(), "gates")) {
     auto gates = h5::open_group(g.get(), "gates");
     for (const auto& name : h5::member_names(gates.get())) {

@@ -25,6 +25,7 @@ void write_silo(hid_t file, const SiloGeometry& silo) {
   h5::write_attr(g.get(), "radius_m", silo.radius_m);
   h5::write_attr(g.get(), "height_m", silo.height_m);
   h5::write_attr(g.get(), "floor_z_m", silo.floor_z_m);
+  h5::write_silo_shape(g.get(), silo);
   auto gates = h5::create_group(g.get(), "gates");
   for (std::size_t i = 0; i < silo.gates.size(); ++i) {
     const Gate& gate = silo.gates[i];

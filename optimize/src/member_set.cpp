@@ -161,6 +161,7 @@ MemberSet load_members(const std::vector<std::string>& inputs, const MemberSetOp
     }
     if (const auto silo = silo_of(in.path)) {
       if (set.silo_height_m == 0.0) set.silo_height_m = silo->height_m;
+      if (set.roof_angle_deg == 0.0) set.roof_angle_deg = silo->roof_angle_deg;
       if (const io::Gate* g = discharge_gate(*silo)) {
         m.gate_known = true;
         const double r = std::hypot(g->center_x_m, g->center_y_m);

@@ -237,8 +237,11 @@ PreparedRun prepare_run(const RunSettings& s) {
   run.constraints = r.constraints;
   run.settings_note = r.note;
   // The objective keeps the training surfaces; run.train keeps their sources and silo height.
+  // Sensors hang from the roof unless --mount-height places them all at one height.
+  const double roof = s.mount_height_m > 0.0 ? 0.0 : run.train.roof_angle_deg;
   run.objective = std::make_unique<Objective>(std::move(run.train.fields),
-                                              make_sensor_sampler(model), std::move(o));
+                                              make_sensor_sampler(model, roof, radius),
+                                              std::move(o));
   return run;
 }
 
@@ -276,7 +279,8 @@ PreparedMembers prepare_members(const RunSettings& s, bool gate_frame) {
   for (std::size_t m = 0; m < p.train.members.size(); ++m)
     member_of.insert(member_of.end(), p.train.members[m].fields.size(), m);
   Resolved r = resolve(s, p.train.silo_radius_m, height, from_runs, std::move(member_of));
-  p.sampler = make_sensor_sampler(r.model);
+  p.sampler = make_sensor_sampler(r.model, s.mount_height_m > 0.0 ? 0.0 : p.train.roof_angle_deg,
+                                  p.train.silo_radius_m);
   p.objective = std::move(r.objective);
   p.constraints = r.constraints;
   p.settings_note = r.note;

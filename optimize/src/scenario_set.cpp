@@ -50,6 +50,7 @@ ScenarioSet load_scenario_set(const std::vector<std::string>& paths,
       }
       if (!same_silo(path, info.silo->radius_m)) continue;
       if (set.silo_height_m == 0.0) set.silo_height_m = info.silo->height_m;
+      if (set.roof_angle_deg == 0.0) set.roof_angle_deg = info.silo->roof_angle_deg;
       const std::string stem = std::filesystem::path(path).stem().string();
       for (std::size_t f = first; f < reader.frame_count(); f += options.frame_stride) {
         surface::FrameSurface s = surface::analyse_frame(reader.frame(f), info, options.volume);

@@ -36,6 +36,24 @@ BeverlooEstimate beverloo_estimate(const std::vector<io::Gate>& gates, double bu
   return est;
 }
 
+double rose_tanaka_factor(double half_angle_deg, double stagnant_zone_angle_deg) {
+  if (!(half_angle_deg > 0.0) || half_angle_deg >= 90.0 - stagnant_zone_angle_deg) return 1.0;
+  const double deg = std::numbers::pi / 180.0;
+  return std::pow(std::tan(half_angle_deg * deg) * std::tan(stagnant_zone_angle_deg * deg), -0.35);
+}
+
+BeverlooEstimate beverloo_estimate(const io::SiloGeometry& silo, double bulk_density_kg_m3,
+                                   double grain_diameter_m, const BeverlooConstants& constants,
+                                   double stagnant_zone_angle_deg) {
+  BeverlooEstimate est =
+      beverloo_estimate(silo.gates, bulk_density_kg_m3, grain_diameter_m, constants);
+  if (silo.hopper) {
+    est.hopper_factor = rose_tanaka_factor(silo.hopper->half_angle_deg, stagnant_zone_angle_deg);
+    est.rate_kg_s *= est.hopper_factor;
+  }
+  return est;
+}
+
 double beverloo_mass_kg(const BeverlooEstimate& est, double mass_at_open_kg, double time_s) {
   if (time_s <= est.open_time_s) return mass_at_open_kg;
   return std::max(0.0, mass_at_open_kg - est.rate_kg_s * (time_s - est.open_time_s));

@@ -128,7 +128,7 @@ ScenarioData load_scenario(const ReportInput& in, const ReportOptions& options) 
       s.section_angle_rad = std::atan2(g.center_y_m, g.center_x_m);
     }
     if (std::isfinite(s.bulk_density_kg_m3) && std::isfinite(s.grain_diameter_m)) {
-      s.beverloo = beverloo_estimate(s.silo->gates, s.bulk_density_kg_m3, s.grain_diameter_m,
+      s.beverloo = beverloo_estimate(*s.silo, s.bulk_density_kg_m3, s.grain_diameter_m,
                                      options.beverloo);
       s.measured = measured_rate(s.history, s.beverloo->open_time_s);
     }
@@ -218,6 +218,7 @@ ReportData build_report_data(const ReportOptions& options) {
   const optimize::RunSettings& rs = options.settings;
   std::vector<io::HeightField> all;
   double silo_height = rs.silo_height_m;
+  double roof_angle_deg = 0.0;
   for (const ReportInput& in : expand_inputs(options.inputs)) {
     const std::string& path = in.fields_path;
     say(options, fmt::format("loading {}", path));
@@ -231,6 +232,7 @@ ReportData build_report_data(const ReportOptions& options) {
                       path, r, d.silo_radius_m, options.inputs.front()));
     }
     if (silo_height == 0.0 && s.silo) silo_height = s.silo->height_m;
+    if (roof_angle_deg == 0.0 && s.silo) roof_angle_deg = s.silo->roof_angle_deg;
     s.first = all.size();
     for (const auto& f : s.fields) all.push_back(f);
     d.scenarios.push_back(std::move(s));
@@ -248,7 +250,9 @@ ReportData build_report_data(const ReportOptions& options) {
   model.beam_half_angle_rad = rs.beam_half_angle_deg * std::numbers::pi / 180.0;
   model.mount_height_m = rs.mount_height_m > 0.0 ? rs.mount_height_m : silo_height;
   model.noise = {rs.noise_sigma_m, rs.noise_bias_m, rs.seed};
-  d.sampler = optimize::make_sensor_sampler(model);
+  // Sensors hang from the roof unless the run settings fix one mount height for all.
+  d.sampler = optimize::make_sensor_sampler(model, rs.mount_height_m > 0.0 ? 0.0 : roof_angle_deg,
+                                            d.silo_radius_m);
   d.objective = std::make_unique<optimize::Objective>(std::move(all), d.sampler,
                                                       rs.objective_options(silo_height));
   d.capacity_m3 = d.objective->capacity_m3();

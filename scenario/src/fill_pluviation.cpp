@@ -17,7 +17,7 @@ dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSp
   const FillSpec& f = s.silo.fill;
   const auto& g = s.silo.geometry;
   double scale = 1.0;
-  const auto radii = draw_radii(f, g.radius_m, scale, rng);
+  const auto radii = draw_radii(f, g, scale, rng);
   const double rmax = f.radius_max_m;
   const double slab_top = g.floor_z_m + g.height_m - rmax;
   const double slab_bottom = slab_top - 6.0 * rmax;

@@ -16,7 +16,7 @@ dem::Engine fill_radius_expansion(const SiloScenario& s, const std::vector<dem::
   const FillSpec& f = s.silo.fill;
   const double R = s.silo.geometry.radius_m;
   double scale = 1.0;
-  auto radii = draw_radii(f, R, scale, rng);
+  auto radii = draw_radii(f, s.silo.geometry, scale, rng);
   summary.radius_scale = scale;
   std::vector<double> start_radii(radii);
   for (auto& r : start_radii) r /= f.initial_multiplier;

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "silosense/io/errors.h"
+#include "silosense/io/silo_shape.h"
 
 namespace silosense::scenario {
 
@@ -119,10 +120,20 @@ const dem::Material& find_material(const dem::SystemSpec& spec, const std::strin
   throw io::InputError(fmt::format("material \"{}\" is not defined", name));
 }
 
-std::vector<double> draw_radii(const FillSpec& f, double R, double& scale, Rng& rng) {
+std::size_t grains_for_fill(const io::SiloGeometry& g, double h, double porosity, double rmin,
+                            double rmax) {
+  if (!g.hopper) return grains_for_fill(g.radius_m, h, porosity, rmin, rmax);
+  // The same count as a flat silo of the equal volume: hopper part + cylinder part.
+  const double equal_h = io::volume_below_m3(g, h) / (std::numbers::pi * g.radius_m * g.radius_m);
+  return grains_for_fill(g.radius_m, equal_h, porosity, rmin, rmax);
+}
+
+std::vector<double> draw_radii(const FillSpec& f, const io::SiloGeometry& g, double& scale,
+                               Rng& rng) {
+  const double R = g.radius_m;
   std::size_t n = f.particles > 0
                       ? static_cast<std::size_t>(f.particles)
-                      : grains_for_fill(R, f.height_m, f.porosity, f.radius_min_m, f.radius_max_m);
+                      : grains_for_fill(g, f.height_m, f.porosity, f.radius_min_m, f.radius_max_m);
   std::vector<double> radii(n);
   for (auto& r : radii) r = rng.uniform(f.radius_min_m, f.radius_max_m);
   scale = 1.0;

@@ -49,7 +49,12 @@ const dem::Material& find_material(const dem::SystemSpec& spec, const std::strin
 
 // Final radii uniform in [rmin, rmax]; with a given count, scaled (ratio kept) so that the
 // grains fill the region at the target porosity: PFC's radius expansion sets sizes this way.
-std::vector<double> draw_radii(const FillSpec& f, double R, double& scale, Rng& rng);
+// The count (fill.particles = 0) fills the silo's volume below fill.height, hopper included.
+std::vector<double> draw_radii(const FillSpec& f, const io::SiloGeometry& g, double& scale,
+                               Rng& rng);
+// grains_for_fill for the silo's volume below h: a hopper's frustum and the cylinder above it.
+std::size_t grains_for_fill(const io::SiloGeometry& g, double h, double porosity, double rmin,
+                            double rmax);
 
 // The scenario's materials and run settings with `walls`, and no particles yet.
 dem::SystemSpec phase_spec(const SiloScenario& s, const std::vector<dem::WallSpec>& walls);

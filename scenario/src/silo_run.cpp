@@ -14,6 +14,7 @@
 #include "silosense/dem/engine.h"
 #include "silosense/io/checkpoint_file.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/silo_shape.h"
 #include "silosense/io/snapshot_file.h"
 #include "silosense/io/version.h"
 
@@ -48,8 +49,17 @@ io::RunInfo silo_run_info(const SiloScenario& s) {
 std::vector<dem::WallSpec> silo_walls(const SiloScenario& s, double top_z) {
   const auto& g = s.silo.geometry;
   std::vector<dem::WallSpec> walls;
-  walls.push_back({"wall", dem::CylinderWall{0.0, 0.0, g.radius_m, g.floor_z_m, top_z},
+  // With a hopper the cylinder starts at the transition and the cone closes the bottom down to
+  // the outlet, which the floor plane (its one hole, "outlet") closes until the gate opens.
+  const double transition_z = g.floor_z_m + io::hopper_depth_m(g);
+  walls.push_back({"wall", dem::CylinderWall{0.0, 0.0, g.radius_m, transition_z, top_z},
                    s.silo.wall_material, std::nullopt});
+  if (g.hopper)
+    walls.push_back({"hopper",
+                     dem::ConeWall{g.hopper->outlet_x_m, g.hopper->outlet_y_m,
+                                   g.hopper->outlet_radius_m, g.floor_z_m, 0.0, 0.0, g.radius_m,
+                                   transition_z},
+                     s.silo.wall_material, std::nullopt});
   dem::FloorWall floor;
   floor.z = g.floor_z_m;
   for (const auto& gate : g.gates) {

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "silo_fill.h"
+#include "silosense/io/silo_shape.h"
 
 namespace silosense::scenario {
 
@@ -97,6 +98,62 @@ void check_material(io::TableReader& t, const char* key, const std::string& name
                              name, near ? fmt::format(" (did you mean \"{}\"?)", *near) : "", name,
                              list.empty() ? "(none defined)" : list));
 }
+// The optional hopper and roof keys of [silo] (docs/formats.md). A hopper's outlet becomes the
+// silo's one gate, "outlet", a circle in the floor plane at the bottom of the cone.
+void parse_silo_shape(io::TableReader& t, io::SiloGeometry& g) {
+  const double R = g.radius_m;
+  const auto angle = t.optional_number("hopper_half_angle_deg", Range::open(0.0, 90.0), "deg");
+  const auto diameter = t.optional_number("hopper_outlet_diameter", Range::positive(), "m");
+  const double r = t.number("hopper_outlet_r", 0.0, Range::non_negative(), "m");
+  const double theta = t.number("hopper_outlet_theta_deg", 0.0, Range::closed(-360.0, 360.0), "deg");
+  const double open_at = t.number("hopper_outlet_open_at_s", 0.0, Range::non_negative(), "s");
+  g.roof_angle_deg = t.number("roof_angle_deg", 0.0, Range::half_open(0.0, 80.0), "deg");
+  if (!angle) {
+    for (const char* key : {"hopper_outlet_diameter", "hopper_outlet_r", "hopper_outlet_theta_deg",
+                            "hopper_outlet_open_at_s"})
+      if (t.has(key))
+        t.problem(key,
+                  "applies to a hopper bottom; add silo.hopper_half_angle_deg (the cone's "
+                  "half-angle from the vertical, degrees) or remove it for a flat floor");
+    return;
+  }
+  if (!diameter) {
+    t.problem("hopper_outlet_diameter",
+              "missing; a hopper (silo.hopper_half_angle_deg) needs its outlet's diameter in "
+              "metres");
+    return;
+  }
+  io::Hopper h;
+  h.half_angle_deg = *angle;
+  h.outlet_radius_m = 0.5 * *diameter;
+  h.outlet_x_m = r * std::cos(theta * std::numbers::pi / 180.0);
+  h.outlet_y_m = r * std::sin(theta * std::numbers::pi / 180.0);
+  if (!(r + h.outlet_radius_m <= R) || !(h.outlet_radius_m < R)) {
+    t.problem(r > 0.0 ? "hopper_outlet_r" : "hopper_outlet_diameter",
+              fmt::format("the outlet reaches {:.4g} m from the axis (hopper_outlet_r + "
+                          "hopper_outlet_diameter / 2), outside the floor circle of radius {:.4g} "
+                          "m; move it inwards or make it smaller",
+                          r + h.outlet_radius_m, R));
+    return;
+  }
+  g.hopper = h;
+  const double depth = io::hopper_depth_m(g);
+  if (!(depth < g.height_m))
+    t.problem("hopper_half_angle_deg",
+              fmt::format("a hopper of half-angle {:g} deg from radius {:.4g} m to an outlet of "
+                          "{:.4g} m is {:.4g} m deep, not less than silo.height = {:g} m (measured "
+                          "from the outlet); widen the half-angle or the outlet, or make the silo "
+                          "taller",
+                          h.half_angle_deg, R, h.outlet_radius_m, depth, g.height_m));
+  io::Gate outlet;
+  outlet.name = "outlet";
+  outlet.shape = "circle";
+  outlet.center_x_m = h.outlet_x_m;
+  outlet.center_y_m = h.outlet_y_m;
+  outlet.radius_m = h.outlet_radius_m;
+  outlet.open_time_s = open_at;
+  g.gates.push_back(outlet);
+}
 }  // namespace
 
 SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& materials) {
@@ -109,6 +166,7 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
   spec.geometry.radius_m = 0.5 * silo->required_number("diameter", Range::positive(), "m", 1.0);
   spec.geometry.height_m = silo->required_number("height", Range::positive(), "m", 1.0);
   spec.geometry.floor_z_m = 0.0;
+  parse_silo_shape(*silo, spec.geometry);
   spec.wall_material = silo->string("wall_material", "");
   if (spec.wall_material.empty())
     silo->problem("wall_material", "missing; name the [material.NAME] of the silo walls");
@@ -117,7 +175,13 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
   silo->finish();
   const double R = spec.geometry.radius_m;
 
-  auto gates = root.array_of_tables("gate");
+  const bool hopper = spec.geometry.hopper.has_value();
+  if (hopper && root.has("gate"))
+    root.problem("gate",
+                 "a hopper bottom's only opening is its outlet (silo.hopper_outlet_diameter, "
+                 "hopper_outlet_r, hopper_outlet_theta_deg, hopper_outlet_open_at_s); remove the "
+                 "[[gate]] tables, or remove silo.hopper_half_angle_deg for a flat floor with gates");
+  auto gates = hopper ? std::vector<io::TableReader>{} : root.array_of_tables("gate");
   for (std::size_t i = 0; i < gates.size(); ++i) {
     io::Gate g = parse_gate(gates[i], i);
     double far = 0.0;
@@ -133,7 +197,7 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
                                           spec.geometry.gates[j].name));
     spec.geometry.gates.push_back(g);
   }
-  if (gates.empty() && !root.has("gate"))
+  if (gates.empty() && !root.has("gate") && !hopper)
     root.problem("gate", "no [[gate]] defined; a silo needs at least one opening to discharge");
 
   auto fill = root.table("fill");
@@ -180,6 +244,10 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
                                            "spout_radius), outside the silo of radius {:.4g} m; "
                                            "move it inwards or narrow it",
                                            f.spout_r_m + f.spout_radius_m, R));
+    if (hopper && f.method != FillSpec::Method::kPluviation)
+      fill->problem("method",
+                    "a hopper bottom is filled by pluviation (the radius expansion places grains "
+                    "in a cylinder only); set fill.method = \"pluviation\"");
     f.seed = static_cast<std::uint64_t>(fill->integer("seed", 1, 0, INT64_MAX));
     fill->finish();
   }

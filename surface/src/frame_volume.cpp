@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "silosense/io/errors.h"
+#include "silosense/io/silo_shape.h"
 
 namespace silosense::surface {
 namespace {
@@ -49,11 +50,24 @@ void for_each_axis(const io::HeightField& f, double rho, double margin, Fn fn) {
   }
 }
 
-std::vector<std::array<double, 3>> place_spheres(const io::HeightField& f, double rho,
-                                                 double margin) {
+// The highest point of the silo's bottom within `reach` of (x, y), sampled at the centre and
+// 16 points of the circle (a hopper's cone rises monotonically away from its outlet); 0 for a
+// flat floor.
+double bottom_under(const ParticleBed& bed, double x, double y, double reach) {
+  double top = bed.bottom_at(x, y);
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2.0 * kPi * k / 16.0;
+    top = std::max(top, bed.bottom_at(x + reach * std::cos(a), y + reach * std::sin(a)));
+  }
+  return top;
+}
+
+std::vector<std::array<double, 3>> place_spheres(const io::HeightField& f, const ParticleBed& bed,
+                                                 double rho, double margin) {
   std::vector<std::array<double, 3>> centres;
   for_each_axis(f, rho, margin, [&](double x, double y, double top) {
-    for (double z = margin + rho; z + rho + margin <= top; z += 2.0 * rho)
+    const double z0 = bottom_under(bed, x, y, rho + margin) + margin + rho;
+    for (double z = z0; z + rho + margin <= top; z += 2.0 * rho)
       centres.push_back({x, y, z});
   });
   return centres;
@@ -121,12 +135,12 @@ PorosityMeasurement measure_porosity(const ParticleBed& bed, const io::HeightFie
   double rho = options.sphere_radius_m;
   double smallest = rho > 0.0 ? rho : 3.0 * r_mean;  // the smallest sphere tried
   if (rho > 0.0) {
-    centres = place_spheres(field, rho, margin);
+    centres = place_spheres(field, bed, rho, margin);
   } else {
     for (rho = std::min(0.25 * field.silo_radius_m, 10.0 * r_mean); rho >= 3.0 * r_mean;
          rho *= 0.75) {
       smallest = rho;
-      centres = place_spheres(field, rho, margin);
+      centres = place_spheres(field, bed, rho, margin);
       if (!centres.empty()) break;
     }
   }
@@ -198,16 +212,20 @@ FrameSurface analyse_frame(const io::Frame& frame, const io::SiloGeometry& silo,
   for (const auto& t : bed.visible_tops()) tops.emplace_back(t[0], t[1], t[2]);
   out.mesh = triangulate(tin_points(
       out.field, [&bed](double x, double y) { return bed.height_at(x, y); }, tops));
-  v.tin_volume_m3 = integrate_over_disk(out.mesh, silo.radius_m).volume_m3;
+  // Under a hopper the field reads the cone where no grain lies: the solid under the bottom
+  // surface comes off every volume integrated over the disc (0 for a flat floor).
+  const double bottom_solid = io::bottom_solid_volume_m3(silo);
+  v.tin_volume_m3 = integrate_over_disk(out.mesh, silo.radius_m).volume_m3 - bottom_solid;
   v.tin_s = seconds_since(t0);
   out.field.reference_volume_m3 = v.tin_volume_m3;
-  v.envelope_volume_m3 = envelope_volume(bed, out.field.spacing_m);
+  v.envelope_volume_m3 = envelope_volume(bed, out.field.spacing_m) - bottom_solid;
   v.heights = height_stats(out.field);
 
   v.smoothing_scale_m =
       options.smoothing_scale_m > 0.0 ? options.smoothing_scale_m : 2.0 * v.bed.mean_radius_m;
   v.smoothed_volume_m3 = v.smoothing_scale_m > 0.0
-                             ? tin_volume(smooth(out.field, v.smoothing_scale_m)).volume_m3
+                             ? tin_volume(smooth(out.field, v.smoothing_scale_m)).volume_m3 -
+                                   bottom_solid
                              : v.tin_volume_m3;
 
   const PorosityMeasurement porosity = measure_porosity(bed, out.field, options.porosity);
@@ -217,9 +235,12 @@ FrameSurface analyse_frame(const io::Frame& frame, const io::SiloGeometry& silo,
   v.solid_volume_m3 = v.bed.solid_volume_m3;
   v.particle_volume_m3 = v.solid_volume_m3 / (1.0 - v.porosity);
   if (bed.size() == 0) v.particle_volume_m3 = 0.0;
-  v.fill_fraction = silo.height_m > 0.0
-                        ? v.tin_volume_m3 / (kPi * silo.radius_m * silo.radius_m * silo.height_m)
-                        : kNaN;
+  if (silo.hopper)
+    v.fill_fraction = v.tin_volume_m3 / io::volume_below_m3(silo, silo.height_m);
+  else
+    v.fill_fraction = silo.height_m > 0.0
+                          ? v.tin_volume_m3 / (kPi * silo.radius_m * silo.radius_m * silo.height_m)
+                          : kNaN;
   return out;
 }
 

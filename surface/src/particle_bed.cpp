@@ -8,6 +8,7 @@
 #include "column_grid.h"
 #include "ray_geometry.h"
 #include "silosense/io/errors.h"
+#include "silosense/io/silo_shape.h"
 
 namespace silosense::surface {
 
@@ -15,6 +16,7 @@ using detail::Sphere;
 
 struct ParticleBed::Impl {
   double silo_radius = 0.0;
+  io::SiloGeometry silo;  // for the bottom surface under a hopper (io/silo_shape.h)
   double time_s = 0.0;
   std::vector<Sphere> spheres;
   detail::ColumnGrid grid;
@@ -83,6 +85,7 @@ ParticleBed::ParticleBed(const io::Frame& frame, const io::SiloGeometry& silo,
 
   Impl& m = *impl_;
   m.silo_radius = silo.radius_m;
+  m.silo = silo;
   m.time_s = frame.time_s;
   BedStats& st = m.stats;
   st.frame_particles = frame.position.size();
@@ -190,10 +193,15 @@ std::vector<std::array<double, 3>> ParticleBed::visible_tops() const {
   return tops;
 }
 
+double ParticleBed::bottom_at(double x_m, double y_m) const {
+  return io::bottom_height_at(impl_->silo, x_m, y_m);
+}
+
 double ParticleBed::height_at(double x_m, double y_m) const {
   const Impl& m = *impl_;
-  if (m.spheres.empty() || !m.grid.inside(x_m, y_m)) return 0.0;
-  double best = 0.0;
+  const double bottom = m.silo.hopper ? bottom_at(x_m, y_m) : 0.0;
+  if (m.spheres.empty() || !m.grid.inside(x_m, y_m)) return bottom;
+  double best = bottom;
   m.grid.visit(m.grid.cell_of(x_m), m.grid.cell_of(y_m), [&](std::uint32_t k) {
     const Sphere& s = m.spheres[k];
     if (s.top() <= best) return false;  // sorted by top: nothing below can win
@@ -212,6 +220,7 @@ std::optional<std::array<double, 3>> ParticleBed::highest_in_disc(double x_m, do
   const auto any = region.any_point();
   if (!any) return std::nullopt;
   std::array<double, 3> best{(*any)[0], (*any)[1], 0.0};
+  if (m.silo.hopper) best[2] = bottom_at(best[0], best[1]);
   if (m.spheres.empty()) return best;
   const int i0 = m.grid.cell_of(x_m - r_m), i1 = m.grid.cell_of(x_m + r_m);
   const int j0 = m.grid.cell_of(y_m - r_m), j1 = m.grid.cell_of(y_m + r_m);
@@ -241,10 +250,11 @@ std::optional<RayHit> ParticleBed::nearest_in_cone(const std::array<double, 3>& 
   const detail::DiscPair footprint{apex[0], apex[1], reach, m.silo_radius};
   const auto floor_point = footprint.nearest(apex[0], apex[1]);
   std::optional<RayHit> best;
-  if (footprint.any_point() && apex[2] > 0.0) {
+  const double bottom = m.silo.hopper ? bottom_at(floor_point[0], floor_point[1]) : 0.0;
+  if (footprint.any_point() && apex[2] > bottom) {
     const double dx = floor_point[0] - apex[0], dy = floor_point[1] - apex[1];
-    best = RayHit{{floor_point[0], floor_point[1], 0.0},
-                  std::sqrt(dx * dx + dy * dy + apex[2] * apex[2]),
+    const double dz = apex[2] - bottom;
+    best = RayHit{{floor_point[0], floor_point[1], bottom}, std::sqrt(dx * dx + dy * dy + dz * dz),
                   true};
   }
   if (m.spheres.empty()) return best;

@@ -36,6 +36,7 @@ void write_silo(hid_t root, const io::SiloGeometry& silo) {
   h5::write_attr(g.get(), "radius_m", silo.radius_m);
   h5::write_attr(g.get(), "height_m", silo.height_m);
   h5::write_attr(g.get(), "floor_z_m", silo.floor_z_m);
+  h5::write_silo_shape(g.get(), silo);
   for (std::size_t i = 0; i < silo.gates.size(); ++i) {
     const io::Gate& gate = silo.gates[i];
     const Handle gg = h5::create_group(gates.get(), fmt::format("{:03d}", i));
@@ -272,6 +273,7 @@ std::optional<io::SiloGeometry> read_silo(hid_t file, const std::string& path) {
   silo.radius_m = number(problems, g.get(), "radius_m", where, 1e-6, kMaxLength_m);
   silo.height_m = number(problems, g.get(), "height_m", where, 1e-6, kMaxLength_m);
   silo.floor_z_m = number(problems, g.get(), "floor_z_m", where, -kMaxLength_m, kMaxLength_m);
+  if (problems.empty()) h5::read_silo_shape(g.get(), where, silo);
   if (H5Lexists(g.get(), "gates", H5P_DEFAULT) > 0) {
     const Handle gates = h5::open_group(g.get(), "gates");
     for (const std::string& name : h5::member_names(gates.get())) {

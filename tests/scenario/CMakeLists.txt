@@ -16,3 +16,10 @@ silosense_test(scenario_triaxial_tests SOURCES test_triaxial.cpp LIBS silosense:
                LABEL verification TIMEOUT 300)
 silosense_test(scenario_triaxial_spec_tests SOURCES test_triaxial_spec.cpp
                LIBS silosense::scenario LABEL unit)
+# Hoppers and roofs: the [silo] keys and io/silo_shape.h (unit); discharge through hoppers:
+# the small_hopper preset, Beverloo's hopper form, Jenike's mass / funnel flow (docs/validation.md).
+silosense_test(scenario_hopper_spec_tests SOURCES test_hopper_spec.cpp LIBS silosense::scenario
+               LABEL unit)
+silosense_test(scenario_hopper_flow_tests SOURCES test_hopper_flow.cpp
+               LIBS silosense::scenario silosense::surface silosense::report
+               LABEL verification TIMEOUT 1800)

@@ -8,6 +8,8 @@
 //   diameter_m = 0.6            # must match the layout's silo
 //   height_m = 0.5              # eaves height: capacity = pi R^2 H
 //   mount_height_m = 0.6        # default sensor mount height above the floor
+//   roof_angle_deg = 0          # conical roof: a sensor at radius r without its own or a
+//                               # default mount height hangs at height_m + (R - r) tan(angle)
 //   gate_theta_deg = 0          # direction of the discharge gate in this silo's frame
 //   [material]
 //   name = "corn"               # bulk_solid(name) from density.h
@@ -46,6 +48,7 @@ struct SiloFile {
   double height_m = 0.0;
   std::optional<double> mount_height_m;  // default of every sensor; else height_m
   double gate_theta_deg = 0.0;
+  double roof_angle_deg = 0.0;  // conical roof rising to the axis; 0: flat lid at height_m
   BulkSolid solid;
   DensityModel density = DensityModel::kConstant;
   double density_uncertainty = 0.0;  // fraction (1 sigma of the bulk density)
@@ -57,6 +60,9 @@ struct SiloFile {
   double radius_m() const { return 0.5 * diameter_m; }
   // The sensor's mount height: its own, else the silo's default, else the eaves height.
   double mount_height_of(const std::string& sensor) const;
+  // The same for a sensor at (x, y): without its own or a default height it hangs from the
+  // roof, height_m + (R - r) tan(roof_angle_deg) (io::mount_height_at).
+  double mount_height_of(const std::string& sensor, double x_m, double y_m) const;
   const SensorMount* sensor(const std::string& name) const;
 };
 

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "silosense/io/snapshot.h"
+
 namespace silosense::io::h5 {
 
 // Owns one HDF5 identifier and closes it with the matching H5?close.
@@ -102,6 +104,12 @@ std::optional<std::int64_t> read_attr_int(hid_t obj, const std::string& name);
 std::optional<std::string> read_attr_string(hid_t obj, const std::string& name);
 
 std::vector<std::string> attr_names(hid_t obj);
+
+// The optional shape attributes of a /silo group (hopper_*, roof_angle_deg; docs/formats.md),
+// absent for a flat floor and lid. read_silo_shape throws InputError naming `where` and the
+// attribute for a partial hopper, a value out of range or an outlet outside the floor.
+void write_silo_shape(hid_t silo_group, const SiloGeometry& silo);
+void read_silo_shape(hid_t silo_group, const std::string& where, SiloGeometry& silo);
 std::vector<std::string> member_names(hid_t group);
 
 // Writes a dataset of shape (rows) or (rows, cols) from contiguous row-major data.

@@ -30,11 +30,29 @@ struct Gate {
   double area_m2() const;
 };
 
+// A conical hopper under the cylinder: an outlet circle at the floor (z = floor_z_m) widening
+// to the cylinder's wall circle at the transition, hopper_depth_m() above it. An eccentric
+// outlet makes an oblique cone: every horizontal section is a circle, its centre moving
+// linearly from the outlet's centre to the axis. The half-angle sets the depth as for a right
+// cone, depth = (R - r_outlet) / tan(half-angle); an eccentric hopper's wall is then steeper on
+// the outlet's side and shallower opposite.
+struct Hopper {
+  double half_angle_deg = 0.0;  // from the vertical, in (0, 90)
+  double outlet_radius_m = 0.0;
+  double outlet_x_m = 0.0;  // outlet centre, silo frame
+  double outlet_y_m = 0.0;
+};
+
+// The silo's inside: floor_z_m is the lowest point (a flat floor, or a hopper's outlet), and
+// heights of the bed, the lid and sensor mounts are measured from it. A flat floor has no
+// hopper; a flat lid has roof_angle_deg = 0 (silo_shape.h: depth, volumes, mount heights).
 struct SiloGeometry {
   double radius_m = 0.0;
-  double height_m = 0.0;
+  double height_m = 0.0;  // lid (a conical roof's eaves) above floor_z_m
   double floor_z_m = 0.0;
   std::vector<Gate> gates;
+  std::optional<Hopper> hopper;
+  double roof_angle_deg = 0.0;  // a conical roof rising to the axis; 0: flat lid
 };
 
 // Material properties as named numbers, so that the file format does not change whenever a

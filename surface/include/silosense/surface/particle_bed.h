@@ -8,7 +8,9 @@
 //    units), or ignored with `reject_outside = false`;
 //  - in flight: speed above in_flight_speed_m_s and no contact with any other sphere or the
 //    floor (gap above contact_tolerance * radius): ignored when exclude_in_flight.
-// Gaps where a vertical ray hits no sphere read the floor, height 0.
+// Gaps where a vertical ray hits no sphere read the bottom: the floor, height 0, or under a
+// hopper the cone's surface (io::bottom_height_at), so that a height field is never below the
+// silo's inside and its volume minus io::bottom_solid_volume_m3 is the bed's.
 #include <array>
 #include <cstddef>
 #include <memory>
@@ -58,7 +60,10 @@ class ParticleBed {
   double time_s() const;
   const BedStats& stats() const;
 
-  // Height above the floor of the first hit of a vertical ray down through (x, y); 0 on a gap.
+  // Height above the floor of the silo's bottom surface at (x, y): 0, or a hopper's cone.
+  double bottom_at(double x_m, double y_m) const;
+  // Height above the floor of the first hit of a vertical ray down through (x, y); the bottom
+  // (bottom_at) on a gap.
   double height_at(double x_m, double y_m) const;
   // Highest bed point over the disc of radius r around (x, y), clipped to the wall circle.
   // Returns the point (x, y, height); nullopt when the disc misses the silo.
