@@ -188,24 +188,27 @@ std::vector<Vec3> PreparedWall::extent_points() const {
 // F = |(x, y) - c(z)| - r(z), the distance to the surface is -F / |grad F|: exact for a right
 // cone (F's level sets are parallel cones), and for an oblique one accurate to second order in
 // the distance times the change of wall slope around the axis, far below an overlap for grains
-// small against the hopper. Below z_bottom the rim (the outlet's edge) is the nearest point.
+// small against the hopper. When the foot of that perpendicular lies beyond an end, the end's
+// rim circle is the nearest point (in a right cone's meridian plane: the closest point of the
+// slant segment, clamped to its ends): the outlet's edge below, and above the top of a shallow
+// cone the corner where it meets the cylinder.
 WallProximity PreparedWall::cone_proximity(const Vec3& x, double slack) const {
   WallProximity out;
   const ConeWall& c = cone_;
   const double height = c.z_top - c.z_bottom;
-  if (x.z() > c.z_top + slack) return out;
-  if (x.z() < c.z_bottom) {
-    const Vec3 radial(x.x() - c.bottom_x, x.y() - c.bottom_y, 0.0);
+  const double reach = std::max(c.top_radius, c.bottom_radius);
+  if (x.z() > c.z_top + reach + slack || x.z() < c.z_bottom - reach - slack) return out;
+  auto rim = [&](double cx, double cy, double r, double z) {
+    const Vec3 radial(x.x() - cx, x.y() - cy, 0.0);
     const double rho = radial.norm();
     const Vec3 u = rho > 0.0 ? Vec3(radial / rho) : Vec3::UnitX();
-    const Vec3 rim(c.bottom_x + c.bottom_radius * u.x(), c.bottom_y + c.bottom_radius * u.y(),
-                   c.z_bottom);
-    const Vec3 d = x - rim;
-    out.near = true;
-    out.distance = d.norm();
-    out.normal = out.distance > 0.0 ? Vec3(d / out.distance) : Vec3(-u);
-    return out;
-  }
+    const Vec3 d = x - Vec3(cx + r * u.x(), cy + r * u.y(), z);
+    WallProximity q;
+    q.near = true;
+    q.distance = d.norm();
+    q.normal = q.distance > 0.0 ? Vec3(d / q.distance) : Vec3(-u);
+    return q;
+  };
   const double s = (x.z() - c.z_bottom) / height;  // 0 at the bottom, 1 at the top
   const double dcx = (c.top_x - c.bottom_x) / height, dcy = (c.top_y - c.bottom_y) / height;
   const double dr = (c.top_radius - c.bottom_radius) / height;
@@ -220,6 +223,9 @@ WallProximity PreparedWall::cone_proximity(const Vec3& x, double slack) const {
   out.near = true;
   out.distance = (r - rho) / len;
   out.normal = -grad / len;
+  const double foot_z = x.z() - out.distance * out.normal.z();
+  if (foot_z < c.z_bottom) return rim(c.bottom_x, c.bottom_y, c.bottom_radius, c.z_bottom);
+  if (foot_z > c.z_top) return rim(c.top_x, c.top_y, c.top_radius, c.z_top);
   return out;
 }
 

@@ -12,7 +12,8 @@ double deg(double a) { return a * kPi / 180.0; }
 
 double hopper_depth_m(const SiloGeometry& silo) {
   if (!silo.hopper) return 0.0;
-  return (silo.radius_m - silo.hopper->outlet_radius_m) / std::tan(deg(silo.hopper->half_angle_deg));
+  return (silo.radius_m - silo.hopper->outlet_radius_m) /
+         std::tan(deg(silo.hopper->half_angle_deg));
 }
 
 double bottom_height_at(const SiloGeometry& silo, double x, double y) {

@@ -239,9 +239,8 @@ PreparedRun prepare_run(const RunSettings& s) {
   // The objective keeps the training surfaces; run.train keeps their sources and silo height.
   // Sensors hang from the roof unless --mount-height places them all at one height.
   const double roof = s.mount_height_m > 0.0 ? 0.0 : run.train.roof_angle_deg;
-  run.objective = std::make_unique<Objective>(std::move(run.train.fields),
-                                              make_sensor_sampler(model, roof, radius),
-                                              std::move(o));
+  run.objective = std::make_unique<Objective>(
+      std::move(run.train.fields), make_sensor_sampler(model, roof, radius), std::move(o));
   return run;
 }
 

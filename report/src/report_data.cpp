@@ -128,8 +128,8 @@ ScenarioData load_scenario(const ReportInput& in, const ReportOptions& options) 
       s.section_angle_rad = std::atan2(g.center_y_m, g.center_x_m);
     }
     if (std::isfinite(s.bulk_density_kg_m3) && std::isfinite(s.grain_diameter_m)) {
-      s.beverloo = beverloo_estimate(*s.silo, s.bulk_density_kg_m3, s.grain_diameter_m,
-                                     options.beverloo);
+      s.beverloo =
+          beverloo_estimate(*s.silo, s.bulk_density_kg_m3, s.grain_diameter_m, options.beverloo);
       s.measured = measured_rate(s.history, s.beverloo->open_time_s);
     }
   }

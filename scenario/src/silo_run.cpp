@@ -55,11 +55,11 @@ std::vector<dem::WallSpec> silo_walls(const SiloScenario& s, double top_z) {
   walls.push_back({"wall", dem::CylinderWall{0.0, 0.0, g.radius_m, transition_z, top_z},
                    s.silo.wall_material, std::nullopt});
   if (g.hopper)
-    walls.push_back({"hopper",
-                     dem::ConeWall{g.hopper->outlet_x_m, g.hopper->outlet_y_m,
-                                   g.hopper->outlet_radius_m, g.floor_z_m, 0.0, 0.0, g.radius_m,
-                                   transition_z},
-                     s.silo.wall_material, std::nullopt});
+    walls.push_back(
+        {"hopper",
+         dem::ConeWall{g.hopper->outlet_x_m, g.hopper->outlet_y_m, g.hopper->outlet_radius_m,
+                       g.floor_z_m, 0.0, 0.0, g.radius_m, transition_z},
+         s.silo.wall_material, std::nullopt});
   dem::FloorWall floor;
   floor.z = g.floor_z_m;
   for (const auto& gate : g.gates) {

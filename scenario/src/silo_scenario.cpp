@@ -4,8 +4,8 @@
 #include <numbers>
 
 #include "run_limits.h"
-#include "silosense/io/silo_shape.h"
 #include "silo_fill.h"
+#include "silosense/io/silo_shape.h"
 #include "silosense/scenario/scenario.h"
 #include "silosense/scenario/silo_run.h"
 
@@ -19,10 +19,9 @@ void check_silo_limits(const SiloScenario& s, const std::string& path) {
   io::Problems problems;
   const FillSpec& f = s.silo.fill;
   const double R = s.silo.geometry.radius_m;
-  const double solid =
-      s.silo.geometry.hopper
-          ? (1.0 - f.porosity) * io::volume_below_m3(s.silo.geometry, f.height_m)
-          : (1.0 - f.porosity) * std::numbers::pi * R * R * f.height_m;
+  const double solid = s.silo.geometry.hopper
+                           ? (1.0 - f.porosity) * io::volume_below_m3(s.silo.geometry, f.height_m)
+                           : (1.0 - f.porosity) * std::numbers::pi * R * R * f.height_m;
   const double mean_volume = mean_sphere_volume(f.radius_min_m, f.radius_max_m);
   const bool given = f.particles > 0;
   const double n = given ? static_cast<double>(f.particles) : solid / mean_volume;

@@ -105,7 +105,8 @@ void parse_silo_shape(io::TableReader& t, io::SiloGeometry& g) {
   const auto angle = t.optional_number("hopper_half_angle_deg", Range::open(0.0, 90.0), "deg");
   const auto diameter = t.optional_number("hopper_outlet_diameter", Range::positive(), "m");
   const double r = t.number("hopper_outlet_r", 0.0, Range::non_negative(), "m");
-  const double theta = t.number("hopper_outlet_theta_deg", 0.0, Range::closed(-360.0, 360.0), "deg");
+  const double theta =
+      t.number("hopper_outlet_theta_deg", 0.0, Range::closed(-360.0, 360.0), "deg");
   const double open_at = t.number("hopper_outlet_open_at_s", 0.0, Range::non_negative(), "s");
   g.roof_angle_deg = t.number("roof_angle_deg", 0.0, Range::half_open(0.0, 80.0), "deg");
   if (!angle) {
@@ -177,10 +178,11 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
 
   const bool hopper = spec.geometry.hopper.has_value();
   if (hopper && root.has("gate"))
-    root.problem("gate",
-                 "a hopper bottom's only opening is its outlet (silo.hopper_outlet_diameter, "
-                 "hopper_outlet_r, hopper_outlet_theta_deg, hopper_outlet_open_at_s); remove the "
-                 "[[gate]] tables, or remove silo.hopper_half_angle_deg for a flat floor with gates");
+    root.problem(
+        "gate",
+        "a hopper bottom's only opening is its outlet (silo.hopper_outlet_diameter, "
+        "hopper_outlet_r, hopper_outlet_theta_deg, hopper_outlet_open_at_s); remove the "
+        "[[gate]] tables, or remove silo.hopper_half_angle_deg for a flat floor with gates");
   auto gates = hopper ? std::vector<io::TableReader>{} : root.array_of_tables("gate");
   for (std::size_t i = 0; i < gates.size(); ++i) {
     io::Gate g = parse_gate(gates[i], i);

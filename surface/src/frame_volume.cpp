@@ -67,8 +67,7 @@ std::vector<std::array<double, 3>> place_spheres(const io::HeightField& f, const
   std::vector<std::array<double, 3>> centres;
   for_each_axis(f, rho, margin, [&](double x, double y, double top) {
     const double z0 = bottom_under(bed, x, y, rho + margin) + margin + rho;
-    for (double z = z0; z + rho + margin <= top; z += 2.0 * rho)
-      centres.push_back({x, y, z});
+    for (double z = z0; z + rho + margin <= top; z += 2.0 * rho) centres.push_back({x, y, z});
   });
   return centres;
 }
@@ -223,10 +222,10 @@ FrameSurface analyse_frame(const io::Frame& frame, const io::SiloGeometry& silo,
 
   v.smoothing_scale_m =
       options.smoothing_scale_m > 0.0 ? options.smoothing_scale_m : 2.0 * v.bed.mean_radius_m;
-  v.smoothed_volume_m3 = v.smoothing_scale_m > 0.0
-                             ? tin_volume(smooth(out.field, v.smoothing_scale_m)).volume_m3 -
-                                   bottom_solid
-                             : v.tin_volume_m3;
+  v.smoothed_volume_m3 =
+      v.smoothing_scale_m > 0.0
+          ? tin_volume(smooth(out.field, v.smoothing_scale_m)).volume_m3 - bottom_solid
+          : v.tin_volume_m3;
 
   const PorosityMeasurement porosity = measure_porosity(bed, out.field, options.porosity);
   v.porosity = porosity.porosity;

@@ -254,8 +254,8 @@ std::optional<RayHit> ParticleBed::nearest_in_cone(const std::array<double, 3>& 
   if (footprint.any_point() && apex[2] > bottom) {
     const double dx = floor_point[0] - apex[0], dy = floor_point[1] - apex[1];
     const double dz = apex[2] - bottom;
-    best = RayHit{{floor_point[0], floor_point[1], bottom}, std::sqrt(dx * dx + dy * dy + dz * dz),
-                  true};
+    best = RayHit{
+        {floor_point[0], floor_point[1], bottom}, std::sqrt(dx * dx + dy * dy + dz * dz), true};
   }
   if (m.spheres.empty()) return best;
   // Spheres reach at most r_max beyond the footprint of the cone at the floor.

@@ -36,10 +36,23 @@ TEST(ConeWall, RightConeDistanceIsThePerpendicularToTheSlantLine) {
   EXPECT_NEAR(std::hypot(foot.x(), foot.y()), 0.05 + foot.z(), 1e-14);
 }
 
-TEST(ConeWall, AboveTheTopItIsNotNearBelowTheBottomTheRimIs) {
+// Beyond its ends the nearest point is a rim: above the top of a shallow cone the corner where
+// the cylinder meets it (a grain falling past the corner touches it before its centre crosses
+// the top), below the bottom the outlet's edge. Far beyond, the wall is not near.
+TEST(ConeWall, BeyondTheEndsTheRimsAreNearest) {
   const PreparedWall w = prepare(ConeWall{0, 0, 0.05, 0.0, 0, 0, 0.25, 0.2});
-  EXPECT_FALSE(w.proximity(Vec3(0.0, 0.0, 0.21)).near);
-  EXPECT_TRUE(w.proximity(Vec3(0.0, 0.0, 0.21), 0.02).near);  // within the look-ahead
+  const WallProximity top = w.proximity(Vec3(0.24, 0.0, 0.215));
+  ASSERT_TRUE(top.near);
+  EXPECT_NEAR(top.distance, std::hypot(0.01, 0.015), 1e-14);
+  EXPECT_FALSE(w.proximity(Vec3(0.0, 0.0, 0.5)).near);
+  // A shallow cone (60 deg): a grain 9 mm inside the wall circle, its centre 0.3 mm above the
+  // top, is 4.5 mm from the slant surface, whose foot lies below the top.
+  const PreparedWall shallow =
+      prepare(ConeWall{0, 0, 0.045, 0.0, 0, 0, 0.1, 0.055 / std::sqrt(3.0)});
+  const double zt = 0.055 / std::sqrt(3.0);
+  const WallProximity q0 = shallow.proximity(Vec3(0.091, 0.0, zt + 0.0003));
+  ASSERT_TRUE(q0.near);
+  EXPECT_LT(q0.distance, 0.0085);
   // Below the outlet: distance to the rim circle (r = 0.05 at z = 0).
   const WallProximity q = w.proximity(Vec3(0.04, 0.0, -0.01));
   ASSERT_TRUE(q.near);

@@ -130,7 +130,8 @@ TEST(HopperRun, BeverlooHopperFormOverThreeOutletSizes) {
   std::vector<double> x, y;
   for (double outlet : {0.08, 0.09, 0.105}) {
     std::string t = preset();
-    replace(t, "hopper_outlet_diameter = 0.09", "hopper_outlet_diameter = " + std::to_string(outlet));
+    replace(t, "hopper_outlet_diameter = 0.09",
+            "hopper_outlet_diameter = " + std::to_string(outlet));
     replace(t, "stop_mass_fraction = 0.7", "stop_mass_fraction = 0.65");
     const Ran r = run(t, "beverloo_" + std::to_string(outlet));
     const io::SnapshotReader reader(r.path);
@@ -141,8 +142,7 @@ TEST(HopperRun, BeverlooHopperFormOverThreeOutletSizes) {
     std::printf(
         "outlet %.3f m = %.2f d: measured %.4f kg/s, Beverloo hopper form %.4f kg/s (F = %.3f, "
         "rho_b %.1f kg/m3), ratio %.3f\n",
-        outlet, outlet / d, measured, e.rate_kg_s, e.hopper_factor, rho_b,
-        measured / e.rate_kg_s);
+        outlet, outlet / d, measured, e.rate_kg_s, e.hopper_factor, rho_b, measured / e.rate_kg_s);
     EXPECT_NEAR(measured / e.rate_kg_s, 1.0, 0.35) << "outlet " << outlet;
     x.push_back(std::log(outlet - 1.5 * d));
     y.push_back(std::log(measured));

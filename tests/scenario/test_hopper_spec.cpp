@@ -51,7 +51,8 @@ TEST(HopperSpec, PresetParsesIntoAHopperWithItsOutletAsTheOneGate) {
 
 TEST(HopperSpec, ErrorsNameTheKeyAndTheFix) {
   std::string t = hopper_text();
-  replace(t, "hopper_outlet_diameter = 0.09", "hopper_outlet_r = 0.09\nhopper_outlet_diameter = 0.09");
+  replace(t, "hopper_outlet_diameter = 0.09",
+          "hopper_outlet_r = 0.09\nhopper_outlet_diameter = 0.09");
   EXPECT_THAT(problems_of(t), HasSubstr("silo.hopper_outlet_r"));
   EXPECT_THAT(problems_of(t), HasSubstr("outside the floor circle"));
   EXPECT_THAT(problems_of(t), HasSubstr("move it inwards or make it smaller"));

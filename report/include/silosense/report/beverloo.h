@@ -47,7 +47,8 @@ BeverlooEstimate beverloo_estimate(const std::vector<io::Gate>& gates, double bu
 // factor (Rose & Tanaka, The Engineer 202, 1956; in the form reviewed by Nedderman, Tuzun,
 // Savage & Houlsby, Chem. Eng. Sci. 37, 1982, eq. 18):
 //
-//   W = C rho_b sqrt(g) (D - k d)^(5/2) F,   F = (tan theta tan beta)^(-0.35) for theta < 90 - beta,
+//   W = C rho_b sqrt(g) (D - k d)^(5/2) F,   F = (tan theta tan beta)^(-0.35) for theta < 90 -
+//   beta,
 //                                           F = 1 otherwise,
 //
 // theta the hopper's half-angle from the vertical, beta the angle to the horizontal of the
