@@ -3,7 +3,7 @@
 silosense_module(surface
   SOURCES src/particle_bed.cpp src/height_grid.cpp src/tin_volume.cpp src/sensors.cpp
           src/scanner.cpp src/frame_volume.cpp src/surface_file.cpp src/mesh_export.cpp
-          src/heap_angle.cpp
+          src/heap_angle.cpp src/surface_xdmf.cpp
   DEPS silosense::io Eigen3::Eigen
   PRIVATE_DEPS CGAL::CGAL fmt::fmt ${HDF5_C_LIBRARIES})
 target_include_directories(silosense_surface SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})

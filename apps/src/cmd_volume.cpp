@@ -31,9 +31,11 @@ struct VolumeArgs {
   bool ignore_outside = false;
 };
 
-nlohmann::ordered_json frame_json(const std::string& name, const surface::FrameVolume& v) {
+nlohmann::ordered_json frame_json(const std::string& name, const std::string& stage,
+                                  const surface::FrameVolume& v) {
   return {{"frame", name},
           {"time_s", v.time_s},
+          {"stage", stage.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(stage)},
           {"tin_volume_m3", v.tin_volume_m3},
           {"envelope_volume_m3", v.envelope_volume_m3},
           {"smoothed_volume_m3", v.smoothed_volume_m3},
@@ -103,6 +105,7 @@ int run_volume(const VolumeArgs& a) {
       throw io::InputError(lines);
     }
     s.field.frame_name = name;
+    s.field.stage = frame.stage;
     const surface::FrameVolume& v = s.volume;
     if (writer) writer->write_frame(s.field, v);
     if (!a.mesh_dir.empty()) {
@@ -111,7 +114,7 @@ int run_volume(const VolumeArgs& a) {
           info.silo->floor_z_m);
     }
     if (a.json) {
-      doc["frames"].push_back(frame_json(name, v));
+      doc["frames"].push_back(frame_json(name, frame.stage, v));
     } else {
       // Without a porosity the particle-based volume is unknown: "-", and a note below says why.
       const auto or_dash = [](double x, const char* spec) {

@@ -227,6 +227,13 @@ void SnapshotReader::open(const std::string& path) {
           step));
     m.step = step;
     m.discharged_mass_kg = number(g.get(), "discharged_mass_kg", where, 0.0, 1e15, 0.0);
+    m.stage = h5::read_attr_string(g.get(), "stage", where).value_or("");
+    if (!m.stage.empty() && m.stage != kStageFill && m.stage != kStageSettle &&
+        m.stage != kStageDischarge)
+      throw InputError(fmt::format(
+          "{}: attribute 'stage' is '{:.40}', not 'fill', 'settle' or 'discharge'; the file is "
+          "damaged or was not written by silosense",
+          where, m.stage));
     const auto s = h5::shape(g.get(), "id");
     // The last frame of a run killed (or still being written) mid-frame lacks the datasets
     // after the one being written: skipped like a frame without attributes. Any other gap is
@@ -264,6 +271,7 @@ Frame SnapshotReader::frame(std::size_t index) const {
   fr.time_s = m.time_s;
   fr.step = m.step;
   fr.discharged_mass_kg = m.discharged_mass_kg;
+  fr.stage = m.stage;
   fr.id = h5::read_ints(g.get(), "id", where);
   fr.position = to_vec3(h5::read_doubles(g.get(), "position", where));
   fr.radius = h5::read_doubles(g.get(), "radius", where);

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "h5_util.h"
 #include "silosense/io/errors.h"
@@ -64,6 +65,7 @@ struct SnapshotWriter::Impl {
   HistoryColumns pending;
   std::size_t history_written = 0;
   std::vector<XdmfFrame> xdmf_frames;
+  std::optional<SiloGeometry> silo;  // the walls the sidecar shows
   bool failed = false;  // a write failed: the file is closed and every later call refused
 
   // Appends the pending history and flushes; throws RuntimeFailure with HDF5's reason.
@@ -117,6 +119,7 @@ SnapshotWriter::SnapshotWriter(const std::string& path, const RunInfo& info, Mod
     : impl_(std::make_unique<Impl>()) {
   h5::silence_errors();
   impl_->path = path;
+  impl_->silo = info.silo;
   if (mode == Mode::kAppend) {
     {
       // Read (and closed) before the file is opened for writing.
@@ -127,7 +130,7 @@ SnapshotWriter::SnapshotWriter(const std::string& path, const RunInfo& info, Mod
             "this checkpoint belongs to (or it was replaced); rerun the scenario",
             path, existing.info().scenario_name, info.scenario_name));
       for (const auto& m : existing.frames())
-        impl_->xdmf_frames.push_back({m.name, m.time_s, m.particle_count});
+        impl_->xdmf_frames.push_back({m.name, m.time_s, m.particle_count, m.stage});
     }
     impl_->file = h5::open_file_readwrite(path);
     if (!impl_->file.valid())
@@ -198,6 +201,7 @@ void SnapshotWriter::write_frame(const Frame& frame) {
     h5::write_attr(g.get(), "time_s", frame.time_s);
     h5::write_attr(g.get(), "step", frame.step);
     h5::write_attr(g.get(), "discharged_mass_kg", frame.discharged_mass_kg);
+    if (!frame.stage.empty()) h5::write_attr(g.get(), "stage", frame.stage);
     h5::write_ints(g.get(), "id", frame.id.data(), n);
     // std::array<double, 3> is three contiguous doubles; an empty frame (the end of a discharge)
     // passes a null pointer with zero rows.
@@ -212,8 +216,8 @@ void SnapshotWriter::write_frame(const Frame& frame) {
     frames.reset();
     impl_->flush_now();
   });
-  impl_->xdmf_frames.push_back({name, frame.time_s, n});
-  write_xdmf(xdmf_path_for(impl_->path), impl_->path, impl_->xdmf_frames);
+  impl_->xdmf_frames.push_back({name, frame.time_s, n, frame.stage});
+  write_xdmf(xdmf_path_for(impl_->path), impl_->path, impl_->xdmf_frames, impl_->silo);
 }
 
 std::size_t SnapshotWriter::frame_count() const { return impl_->xdmf_frames.size(); }
@@ -246,7 +250,7 @@ void SnapshotWriter::truncate(std::size_t frames, std::size_t history) {
     impl_->history_written = history;
   });
   flush();
-  write_xdmf(xdmf_path_for(impl_->path), impl_->path, x);
+  write_xdmf(xdmf_path_for(impl_->path), impl_->path, x, impl_->silo);
 }
 const std::string& SnapshotWriter::path() const { return impl_->path; }
 

@@ -13,7 +13,8 @@ namespace silosense::scenario {
 // Pluviation: grains rained from a slab at the top of the silo (or from a spout), a batch each
 // time the previous batch has fallen out of the slab, until the count is reached.
 dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSpec>& walls,
-                            SiloRunSummary& summary, Rng& rng, Reporter& rep) {
+                            SiloRunSummary& summary, Rng& rng, Reporter& rep,
+                            std::vector<io::Frame>* frames) {
   const FillSpec& f = s.silo.fill;
   const auto& g = s.silo.geometry;
   double scale = 1.0;
@@ -50,6 +51,16 @@ dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSp
   std::int64_t created = 0;
   int idle_batches = 0;
   const double slab_volume = std::numbers::pi * spout * spout * (slab_top - slab_bottom);
+  // Fill frames come at batch ends, so the batches (and the result) are those of a run
+  // without them.
+  const bool framing = frames != nullptr && f.frame_interval_s > 0.0;
+  double next_frame_s = f.frame_interval_s;
+  auto take_frame = [&] {
+    io::Frame fr = e->frame();
+    fr.time_s = e->time_s();
+    fr.stage = io::kStageFill;
+    frames->push_back(std::move(fr));
+  };
   while (!pending.empty()) {
     std::vector<PlacedSphere> in_slab;
     if (e) {
@@ -95,6 +106,10 @@ dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSp
       }
     }
     advance_counted(*e, batch_interval, rep);
+    if (framing && e->time_s() >= next_frame_s) {
+      take_frame();
+      while (next_frame_s <= e->time_s()) next_frame_s += f.frame_interval_s;
+    }
     rep.maybe(*e, SiloPhase::kFill, static_cast<double>(created), static_cast<double>(radii.size()),
               0.0);
   }
@@ -103,6 +118,7 @@ dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSp
         fmt::format("{}: pluviation placed no grain; check fill.spout_radius "
                     "and the radii against the silo",
                     s.name));
+  if (framing && (frames->empty() || frames->back().time_s != e->time_s())) take_frame();
   summary.particles_generated = e->particle_count();
   summary.fill_time_s = e->time_s();
   return std::move(*e);

@@ -67,7 +67,10 @@ dem::Engine fill_radius_expansion(const SiloScenario& s, const std::vector<dem::
                                   SiloRunSummary& summary, Rng& rng, Reporter& rep);
 
 // Pluviation: grains rained in batches from a slab at the top of the silo or from a spout.
+// With fill.frame_interval_s > 0, `frames` receives a frame (stage "fill", time on the engine's
+// clock) at the first batch's end after each interval, and one at the fill's end.
 dem::Engine fill_pluviation(const SiloScenario& s, const std::vector<dem::WallSpec>& walls,
-                            SiloRunSummary& summary, Rng& rng, Reporter& rep);
+                            SiloRunSummary& summary, Rng& rng, Reporter& rep,
+                            std::vector<io::Frame>* frames = nullptr);
 
 }  // namespace silosense::scenario

@@ -146,9 +146,10 @@ class SiloDriver {
     if (options_.resume) {
       resume(*options_.resume);
     } else {
-      dem::Engine e = s_.silo.fill.method == FillSpec::Method::kPluviation
-                          ? fill_pluviation(s_, walls_, st_.summary, rng_, rep_)
-                          : fill_radius_expansion(s_, walls_, st_.summary, rng_, rep_);
+      dem::Engine e =
+          s_.silo.fill.method == FillSpec::Method::kPluviation
+              ? fill_pluviation(s_, walls_, st_.summary, rng_, rep_, &fill_frames_)
+              : fill_radius_expansion(s_, walls_, st_.summary, rng_, rep_);
       e_.emplace(std::move(e));
       st_.phase = SiloPhase::kSettle;
       st_.t_settle0 = e_->time_s();
@@ -176,8 +177,12 @@ class SiloDriver {
   }
 
  private:
+  // Fill frames wait in memory for their times (counted from the gates' opening, known once the
+  // bed has settled), so no checkpoint is taken before they are in the file: a run killed
+  // while settling starts again from the fill.
   bool checkpointing() const {
-    return !options_.checkpoint_path.empty() && options_.checkpoint_every_s > 0.0;
+    return !options_.checkpoint_path.empty() && options_.checkpoint_every_s > 0.0 &&
+           fill_frames_.empty();
   }
 
   void checkpoint() {
@@ -262,6 +267,12 @@ class SiloDriver {
       writer_.append_history(h);
     }
     st_.settle_history.clear();
+    for (auto& fr : fill_frames_) {
+      fr.time_s -= st_.t_open;
+      writer_.write_frame(fr);
+      ++st_.summary.frames;
+    }
+    fill_frames_.clear();
     st_.removed0 = e.removed_mass_kg();
     const DischargeSpec& ds = s_.silo.discharge;
     st_.next_every = ds.snapshot_every_s > 0 ? ds.snapshot_every_s : 1e300;
@@ -273,6 +284,7 @@ class SiloDriver {
   void frame(double t) {
     io::Frame fr = e_->frame();
     fr.time_s = t;
+    fr.stage = io::kStageDischarge;
     fr.discharged_mass_kg = discharged();
     writer_.write_frame(fr);
     ++st_.summary.frames;
@@ -379,6 +391,7 @@ class SiloDriver {
   Rng rng_;
   std::vector<dem::WallSpec> walls_;
   std::optional<dem::Engine> e_;
+  std::vector<io::Frame> fill_frames_;  // stage "fill", on the engine's clock until written
   SiloDriverState st_;
   DischargeEnd end_ = DischargeEnd::kMaxTime;
   Clock::time_point last_checkpoint_;

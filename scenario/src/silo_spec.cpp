@@ -168,6 +168,11 @@ SiloSpec parse_silo_spec(io::TableReader& root, const std::vector<std::string>& 
     // An off-centre spout (the filling point of a bin loaded beside its axis) must lie inside.
     f.spout_r_m = fill->number("spout_r", 0.0, Range::closed(0.0, R), "m");
     f.spout_theta_deg = fill->number("spout_theta_deg", 0.0, Range::closed(-360.0, 360.0), "deg");
+    f.frame_interval_s = fill->number("frame_interval_s", 0.0, Range::non_negative(), "s");
+    if (f.frame_interval_s > 0.0 && f.method != FillSpec::Method::kPluviation)
+      fill->problem("frame_interval_s",
+                    "fill frames are written by pluviation only; set fill.method = "
+                    "\"pluviation\" or drop fill.frame_interval_s");
     if (f.spout_r_m > 0.0 && f.method != FillSpec::Method::kPluviation)
       fill->problem("spout_r",
                     "applies to method = \"pluviation\"; remove it or change the method");

@@ -17,6 +17,7 @@
 #include "silosense/io/errors.h"
 #include "silosense/io/h5_util.h"
 #include "silosense/io/version.h"
+#include "surface_xdmf.h"
 
 namespace silosense::surface {
 namespace {
@@ -66,6 +67,8 @@ struct SurfaceWriter::Impl {
   Handle file;
   Handle frames;
   std::size_t count = 0;
+  std::optional<io::SiloGeometry> silo;
+  std::vector<SurfaceXdmfFrame> xdmf_frames;
   int exceptions_at_start = 0;
   bool failed = false;
   bool closed = false;
@@ -106,6 +109,7 @@ SurfaceWriter::SurfaceWriter(const std::string& path, const std::string& scenari
   h5::silence_errors();
   impl_->path = path;
   impl_->part = path + ".part";
+  impl_->silo = silo;
   impl_->exceptions_at_start = std::uncaught_exceptions();
   impl_->file = h5::create_file(impl_->part);
   if (!impl_->file.valid())
@@ -153,6 +157,8 @@ void SurfaceWriter::close() {
       throw io::RuntimeFailure(fmt::format("cannot rename {}: {}", impl_->part, ec.message()));
   });
   impl_->closed = true;
+  write_surface_xdmf(surface_xdmf_path_for(impl_->path), impl_->path, impl_->xdmf_frames,
+                     impl_->silo);
 }
 
 void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) {
@@ -161,6 +167,7 @@ void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) 
     const Handle g = h5::create_group(impl_->frames.get(), name);
     h5::write_attr(g.get(), "time_s", f.time_s);
     h5::write_attr(g.get(), "frame_name", f.frame_name);
+    if (!f.stage.empty()) h5::write_attr(g.get(), "stage", f.stage);
     h5::write_attr(g.get(), "scenario_name", f.scenario_name);
     h5::write_attr(g.get(), "silo_radius_m", f.silo_radius_m);
     h5::write_attr(g.get(), "reference_volume_m3", f.reference_volume_m3);
@@ -188,6 +195,8 @@ void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) 
     if (H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL) < 0)
       throw io::RuntimeFailure("cannot flush: " + h5::error_text());
   });
+  impl_->xdmf_frames.push_back({name, f.time_s, f.stage, f.origin_x_m, f.origin_y_m, f.spacing_m,
+                                f.nx, f.ny});
   ++impl_->count;
 }
 
@@ -382,6 +391,7 @@ std::vector<io::HeightField> read_surface_file(const std::string& path) {
     try {
       f.scenario_name = h5::read_attr_string(g.get(), "scenario_name", where).value_or("");
       f.frame_name = h5::read_attr_string(g.get(), "frame_name", where).value_or(name);
+      f.stage = h5::read_attr_string(g.get(), "stage", where).value_or("");
     } catch (const io::InputError& e) {
       problems.add(e.what());
     }

@@ -128,12 +128,18 @@ def main():
     check(coll is not None and coll.get("CollectionType") == "Temporal", "temporal collection")
     grids = coll.findall("Grid") if coll is not None else []
     check(len(grids) == len(steps), f"{len(grids)} XDMF grids for {len(steps)} frames")
+    # Inline data (the wall meshes) sits once in the Domain, named; the frames reference it.
+    named = {d.get("Name"): d for d in root.findall("Domain/DataItem")}
     for k, grid in enumerate(grids):
+        check(grid.get("CollectionType") == "Spatial", f"XDMF grid {k}: a spatial collection")
         check(np.isclose(float(grid.find("Time").get("Value")), steps[k] * a.timestep_s,
                          rtol=1e-8), f"XDMF time of grid {k}")
-        n = int(grid.find("Topology").get("NumberOfElements"))
+        particles = grid.find("Grid[@Name='particles']")
+        if not check(particles is not None, f"XDMF grid {k}: a particles grid"):
+            continue
+        n = int(particles.find("Topology").get("NumberOfElements"))
         check(n == len(dump[steps[k]]["id"]), f"XDMF grid {k} element count")
-        items = grid.findall(".//DataItem")
+        items = particles.findall(".//DataItem")
         check(len(items) == 5, f"XDMF grid {k}: 5 DataItems")
         for item in items:
             file_name, _, path = item.text.strip().partition(":")
@@ -145,6 +151,20 @@ def main():
             dims = tuple(int(v) for v in item.get("Dimensions").split())
             check(dims == f[path].shape, f"XDMF dims {dims} of {path} != {f[path].shape}")
             check(item.get("Format") == "HDF", f"XDMF format of {path}")
+        walls = [g for g in grid.findall("Grid") if g.get("Name") != "particles"]
+        names = [g.get("Name") for g in walls]
+        check(names[:2] == ["wall", "floor"] and all(x.startswith("gate_") for x in names[2:]),
+              f"XDMF grid {k}: the wall meshes {names}")
+        for wall in walls:
+            for item in wall.findall(".//DataItem[@Reference='XML']"):
+                ref = item.text.strip()
+                name = ref.partition('[@Name="')[2].rstrip('"]')
+                if not check(name in named, f"XDMF {wall.get('Name')} references {ref}"):
+                    continue
+                check(item.get("Dimensions") == named[name].get("Dimensions"),
+                      f"XDMF dims of {name}")
+                rows = [ln for ln in named[name].text.split("\n") if ln.strip()]
+                check(len(rows) == int(item.get("Dimensions").split()[0]), f"XDMF rows of {name}")
 
     # inspect --json: one valid object with the same numbers.
     with open(a.json) as js:

@@ -16,3 +16,7 @@ silosense_test(scenario_triaxial_tests SOURCES test_triaxial.cpp LIBS silosense:
                LABEL verification TIMEOUT 300)
 silosense_test(scenario_triaxial_spec_tests SOURCES test_triaxial_spec.cpp
                LIBS silosense::scenario LABEL unit)
+# Filling as a stage with frames: the growing heap of small_fill_centric and
+# small_fill_eccentric (pluviation with fill.frame_interval_s).
+silosense_test(scenario_fill_frames_tests SOURCES test_fill_frames.cpp
+               LIBS silosense::scenario silosense::surface LABEL regression TIMEOUT 600)

@@ -25,6 +25,7 @@ struct HeightField {
   double reference_volume_m3 = 0.0;  // TIN volume inside the wall (the truth estimates face)
   std::string scenario_name;
   std::string frame_name;
+  std::string stage;  // the run frame's stage (io::kStageFill, ...); empty when not known
 
   double at(std::size_t i, std::size_t j) const { return height_m[j * nx + i]; }
   double x(std::size_t i) const { return origin_x_m + static_cast<double>(i) * spacing_m; }

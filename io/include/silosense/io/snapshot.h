@@ -57,18 +57,27 @@ struct HistorySample {
   std::int64_t contacts = 0;
 };
 
+// The stage of the silo run a frame belongs to: the frame attribute "stage" (optional; absent
+// in files written before it existed, and in imported runs: then empty, read as discharge or
+// unknown).
+inline constexpr const char* kStageFill = "fill";
+inline constexpr const char* kStageSettle = "settle";
+inline constexpr const char* kStageDischarge = "discharge";
+
 struct FrameMeta {
   std::string name;  // "000042"
   double time_s = 0.0;
   std::int64_t step = 0;
   double discharged_mass_kg = 0.0;
   std::size_t particle_count = 0;
+  std::string stage;  // kStageFill, kStageSettle, kStageDischarge, or empty (unknown)
 };
 
 struct Frame {
   double time_s = 0.0;
   std::int64_t step = 0;
   double discharged_mass_kg = 0.0;
+  std::string stage;  // as FrameMeta::stage; written only when not empty
   std::vector<std::int64_t> id;
   std::vector<Vec3> position;
   std::vector<double> radius;

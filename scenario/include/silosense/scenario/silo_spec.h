@@ -25,6 +25,9 @@ struct FillSpec {
   double spout_radius_m = 0.0;      // pluviation: radius of the filling point (0: whole disk)
   double spout_r_m = 0.0;           // pluviation: centre of the spout, polar [m, deg] (axis: 0)
   double spout_theta_deg = 0.0;
+  // Pluviation: a frame (stage "fill") at the first batch's end after every this many seconds
+  // of filling, so the run shows the heap growing (0: no fill frames).
+  double frame_interval_s = 0.0;
   std::uint64_t seed = 1;
 };
 
