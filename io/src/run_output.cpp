@@ -89,7 +89,8 @@ void publish_run_file(const std::string& part, const std::string& path) {
                                      part, ec.message()));
   const SnapshotReader done(path);
   std::vector<XdmfFrame> frames;
-  for (const auto& m : done.frames()) frames.push_back({m.name, m.time_s, m.particle_count, m.stage});
+  for (const auto& m : done.frames())
+    frames.push_back({m.name, m.time_s, m.particle_count, m.stage});
   write_xdmf(xdmf_path_for(path), path, frames, done.info().silo);
   fs::remove(xdmf_path_for(part), ec);
 }

@@ -40,7 +40,8 @@ std::string xdmf_wall_data(const std::vector<WallMesh>& meshes) {
         "<DataItem Name=\"{}_points\" Dimensions=\"{} 3\" NumberType=\"Float\" "
         "Precision=\"8\" Format=\"XML\">\n",
         name, m.points.size());
-    for (const auto& p : m.points) out += fmt::format("{:.10g} {:.10g} {:.10g}\n", p[0], p[1], p[2]);
+    for (const auto& p : m.points)
+      out += fmt::format("{:.10g} {:.10g} {:.10g}\n", p[0], p[1], p[2]);
     out += "</DataItem>\n";
     out += fmt::format(
         "<DataItem Name=\"{}_triangles\" Dimensions=\"{} 3\" NumberType=\"Int\" "
@@ -61,12 +62,13 @@ std::string xdmf_wall_grids(const std::vector<WallMesh>& meshes, double time_s) 
     if (time_s >= m.hidden_from_s) {
       // Hidden: the grid stays (so the blocks do not change over time) with nothing in it.
       out += "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"0\"/>\n";
-      out += "<Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"0 3\" NumberType=\"Float\" "
-             "Precision=\"8\" Format=\"XML\"></DataItem></Geometry>\n";
+      out +=
+          "<Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"0 3\" NumberType=\"Float\" "
+          "Precision=\"8\" Format=\"XML\"></DataItem></Geometry>\n";
     } else {
-      out += fmt::format("<Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">{}</Topology>\n",
-                         m.triangles.size(),
-                         xpath_item(name + "_triangles", m.triangles.size(), 3, "Int"));
+      out += fmt::format(
+          "<Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">{}</Topology>\n",
+          m.triangles.size(), xpath_item(name + "_triangles", m.triangles.size(), 3, "Int"));
       out += fmt::format("<Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
                          xpath_item(name + "_points", m.points.size(), 3, "Float"));
     }
@@ -107,8 +109,8 @@ void write_xdmf(const std::string& xmf_path, const std::string& h5_path,
   for (const auto& f : frames) {
     const std::size_t n = f.particle_count;
     // Each time step is a spatial collection: the grains, then the walls as they stand then.
-    out += fmt::format("<Grid Name=\"frame_{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n",
-                       f.name);
+    out += fmt::format(
+        "<Grid Name=\"frame_{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", f.name);
     out += fmt::format("<Time Value=\"{:.9g}\"/>\n", f.time_s);
     if (!f.stage.empty())
       out += fmt::format("<Information Name=\"stage\" Value=\"{}\"/>\n", markup_escape(f.stage));

@@ -146,10 +146,9 @@ class SiloDriver {
     if (options_.resume) {
       resume(*options_.resume);
     } else {
-      dem::Engine e =
-          s_.silo.fill.method == FillSpec::Method::kPluviation
-              ? fill_pluviation(s_, walls_, st_.summary, rng_, rep_, &fill_frames_)
-              : fill_radius_expansion(s_, walls_, st_.summary, rng_, rep_);
+      dem::Engine e = s_.silo.fill.method == FillSpec::Method::kPluviation
+                          ? fill_pluviation(s_, walls_, st_.summary, rng_, rep_, &fill_frames_)
+                          : fill_radius_expansion(s_, walls_, st_.summary, rng_, rep_);
       e_.emplace(std::move(e));
       st_.phase = SiloPhase::kSettle;
       st_.t_settle0 = e_->time_s();

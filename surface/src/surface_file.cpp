@@ -195,8 +195,8 @@ void SurfaceWriter::write_frame(const io::HeightField& f, const FrameVolume& v) 
     if (H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL) < 0)
       throw io::RuntimeFailure("cannot flush: " + h5::error_text());
   });
-  impl_->xdmf_frames.push_back({name, f.time_s, f.stage, f.origin_x_m, f.origin_y_m, f.spacing_m,
-                                f.nx, f.ny});
+  impl_->xdmf_frames.push_back(
+      {name, f.time_s, f.stage, f.origin_x_m, f.origin_y_m, f.spacing_m, f.nx, f.ny});
   ++impl_->count;
 }
 

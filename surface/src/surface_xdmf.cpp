@@ -32,8 +32,8 @@ void write_surface_xdmf(const std::string& xmf_path, const std::string& h5_path,
         "<Grid Name=\"frame_{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", f.name);
     out += fmt::format("<Time Value=\"{:.9g}\"/>\n", f.time_s);
     if (!f.stage.empty())
-      out += fmt::format("<Information Name=\"stage\" Value=\"{}\"/>\n",
-                         io::markup_escape(f.stage));
+      out +=
+          fmt::format("<Information Name=\"stage\" Value=\"{}\"/>\n", io::markup_escape(f.stage));
     out += "<Grid Name=\"surface\" GridType=\"Uniform\">\n";
     // XDMF orders a structured grid's dimensions slowest first: z (one layer), y, x.
     out += fmt::format("<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"1 {} {}\"/>\n", f.ny,

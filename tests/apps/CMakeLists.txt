@@ -24,3 +24,10 @@ if(TARGET apps_simulate_resume_test)  # absent when SILOSENSE_TEST_LABELS leaves
   add_dependencies(apps_simulate_resume_test silosense)
   target_include_directories(apps_simulate_resume_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 endif()
+# ParaView's XDMF reader (pvpython) loads a run's and a surface file's sidecar with the walls;
+# skipped without pvpython.
+silosense_test(apps_paraview_test SOURCES test_paraview.cpp LIBS silosense::io LABEL unit
+               TIMEOUT 300)
+if(TARGET apps_paraview_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
+  add_dependencies(apps_paraview_test silosense)
+endif()
