@@ -23,35 +23,22 @@ std::string data_item(const std::string& h5, const std::string& frame, const cha
       dims, number_type, precision, h5, frame, dataset);
 }
 
-std::string xpath_item(const std::string& name, std::size_t rows, int cols, const char* type) {
-  return fmt::format(
-      "<DataItem Reference=\"XML\" Dimensions=\"{} {}\" NumberType=\"{}\" Precision=\"8\">"
-      "/Xdmf/Domain/DataItem[@Name=\"{}\"]</DataItem>",
-      rows, cols, type, name);
+std::string points_item(const WallMesh& m) {
+  std::string out = fmt::format(
+      "<DataItem Dimensions=\"{} 3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">\n",
+      m.points.size());
+  for (const auto& p : m.points) out += fmt::format("{:.10g} {:.10g} {:.10g}\n", p[0], p[1], p[2]);
+  return out + "</DataItem>";
+}
+
+std::string triangles_item(const WallMesh& m) {
+  std::string out = fmt::format(
+      "<DataItem Dimensions=\"{} 3\" NumberType=\"Int\" Precision=\"8\" Format=\"XML\">\n",
+      m.triangles.size());
+  for (const auto& t : m.triangles) out += fmt::format("{} {} {}\n", t[0], t[1], t[2]);
+  return out + "</DataItem>";
 }
 }  // namespace
-
-std::string xdmf_wall_data(const std::vector<WallMesh>& meshes) {
-  std::string out;
-  for (const auto& m : meshes) {
-    if (m.triangles.empty()) continue;
-    const std::string name = markup_escape(m.name);
-    out += fmt::format(
-        "<DataItem Name=\"{}_points\" Dimensions=\"{} 3\" NumberType=\"Float\" "
-        "Precision=\"8\" Format=\"XML\">\n",
-        name, m.points.size());
-    for (const auto& p : m.points)
-      out += fmt::format("{:.10g} {:.10g} {:.10g}\n", p[0], p[1], p[2]);
-    out += "</DataItem>\n";
-    out += fmt::format(
-        "<DataItem Name=\"{}_triangles\" Dimensions=\"{} 3\" NumberType=\"Int\" "
-        "Precision=\"8\" Format=\"XML\">\n",
-        name, m.triangles.size());
-    for (const auto& t : m.triangles) out += fmt::format("{} {} {}\n", t[0], t[1], t[2]);
-    out += "</DataItem>\n";
-  }
-  return out;
-}
 
 std::string xdmf_wall_grids(const std::vector<WallMesh>& meshes, double time_s) {
   std::string out;
@@ -60,17 +47,19 @@ std::string xdmf_wall_grids(const std::vector<WallMesh>& meshes, double time_s) 
     const std::string name = markup_escape(m.name);
     out += fmt::format("<Grid Name=\"{}\" GridType=\"Uniform\">\n", name);
     if (time_s >= m.hidden_from_s) {
-      // Hidden: the grid stays (so the blocks do not change over time) with nothing in it.
+      // Hidden: the grid stays (so the blocks do not change over time) with no cells; it keeps
+      // the mesh's first point, as the XDMF 3 reader refuses an empty DataItem.
+      const Vec3& p = m.points.front();
       out += "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"0\"/>\n";
-      out +=
-          "<Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"0 3\" NumberType=\"Float\" "
-          "Precision=\"8\" Format=\"XML\"></DataItem></Geometry>\n";
-    } else {
       out += fmt::format(
-          "<Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">{}</Topology>\n",
-          m.triangles.size(), xpath_item(name + "_triangles", m.triangles.size(), 3, "Int"));
-      out += fmt::format("<Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
-                         xpath_item(name + "_points", m.points.size(), 3, "Float"));
+          "<Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"1 3\" NumberType=\"Float\" "
+          "Precision=\"8\" Format=\"XML\">{:.10g} {:.10g} {:.10g}</DataItem></Geometry>\n",
+          p[0], p[1], p[2]);
+    } else {
+      out +=
+          fmt::format("<Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">{}</Topology>\n",
+                      m.triangles.size(), triangles_item(m));
+      out += fmt::format("<Geometry GeometryType=\"XYZ\">{}</Geometry>\n", points_item(m));
     }
     out += "</Grid>\n";
   }
@@ -104,7 +93,6 @@ void write_xdmf(const std::string& xmf_path, const std::string& h5_path,
   const std::string h5 = markup_escape(std::filesystem::path(h5_path).filename().string());
   const std::vector<WallMesh> walls = silo ? silo_wall_meshes(*silo) : std::vector<WallMesh>{};
   std::string out = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n";
-  out += xdmf_wall_data(walls);
   out += "<Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto& f : frames) {
     const std::size_t n = f.particle_count;

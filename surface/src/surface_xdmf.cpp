@@ -25,7 +25,6 @@ void write_surface_xdmf(const std::string& xmf_path, const std::string& h5_path,
       silo ? io::silo_wall_meshes(*silo) : std::vector<io::WallMesh>{};
   const double floor_z = silo ? silo->floor_z_m : 0.0;
   std::string out = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n";
-  out += io::xdmf_wall_data(walls);
   out += "<Grid Name=\"surfaces\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto& f : frames) {
     out += fmt::format(

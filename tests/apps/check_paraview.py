@@ -11,8 +11,9 @@ import argparse
 import sys
 
 from paraview import simple
-from paraview import servermanager
-from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet, vtkDataObject
+from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet
+from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as SDDP
+from vtkmodules.vtkIOXdmf3 import vtkXdmf3Reader
 
 problems = []
 
@@ -35,6 +36,8 @@ def blocks(data):
                 child = obj.GetBlock(i)
                 meta = obj.GetMetaData(i) if obj.HasMetaData(i) else None
                 name = meta.Get(vtkCompositeDataSet.NAME()) if meta else None
+                if name and name.endswith("]") and "[" in name:
+                    name = name[:name.rindex("[")]  # the reader numbers the grids: "wall[1]"
                 if child is not None and not child.IsA("vtkMultiBlockDataSet"):
                     out[name] = child
                 walk(child)
@@ -64,17 +67,19 @@ def main():
     grains = [int(n) for n in a.grains.split(",")] if a.grains else []
     gates = [(g.split("@")[0], float(g.split("@")[1])) for g in a.gates.split(",") if g]
 
-    reader = simple.Xdmf3ReaderS(FileName=[path])
-    steps = list(reader.TimestepValues) if len(times) > 1 else times
+    # The checks read with the reader class itself (pvpython's Fetch merges the blocks).
+    vreader = vtkXdmf3Reader()
+    vreader.SetFileName(path)
+    vreader.UpdateInformation()
+    steps = list(vreader.GetOutputInformation(0).Get(SDDP.TIME_STEPS()) or [])
     check(len(steps) == len(times), f"{len(steps)} time steps, expected {len(times)}")
     for s, t in zip(steps, times):
         check(near(s, t, 1e-6 * max(1.0, abs(t))), f"time step {s}, expected {t}")
     R, H, z0 = a.radius, a.height, a.floor
     tol = 1e-6 * R
     for k, t in enumerate(times):
-        reader.UpdatePipeline(t)
-        data = servermanager.Fetch(reader)
-        b = blocks(data)
+        vreader.UpdateTimeStep(t)
+        b = blocks(vreader.GetOutputDataObject(0))
         at = f"t = {t:g}"
         if a.run:
             if not check("particles" in b, f"{at}: no particles block (blocks: {sorted(b)})"):
@@ -118,6 +123,7 @@ def main():
             check("wall" in b and "floor" in b, f"{at}: walls missing (blocks: {sorted(b)})")
 
     if a.png:
+        reader = simple.Xdmf3ReaderS(FileName=[path])
         t = times[-1]
         view = simple.CreateView("RenderView")
         view.ViewSize = [900, 700]

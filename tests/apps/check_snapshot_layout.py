@@ -128,8 +128,6 @@ def main():
     check(coll is not None and coll.get("CollectionType") == "Temporal", "temporal collection")
     grids = coll.findall("Grid") if coll is not None else []
     check(len(grids) == len(steps), f"{len(grids)} XDMF grids for {len(steps)} frames")
-    # Inline data (the wall meshes) sits once in the Domain, named; the frames reference it.
-    named = {d.get("Name"): d for d in root.findall("Domain/DataItem")}
     for k, grid in enumerate(grids):
         check(grid.get("CollectionType") == "Spatial", f"XDMF grid {k}: a spatial collection")
         check(np.isclose(float(grid.find("Time").get("Value")), steps[k] * a.timestep_s,
@@ -156,15 +154,11 @@ def main():
         check(names[:2] == ["wall", "floor"] and all(x.startswith("gate_") for x in names[2:]),
               f"XDMF grid {k}: the wall meshes {names}")
         for wall in walls:
-            for item in wall.findall(".//DataItem[@Reference='XML']"):
-                ref = item.text.strip()
-                name = ref.partition('[@Name="')[2].rstrip('"]')
-                if not check(name in named, f"XDMF {wall.get('Name')} references {ref}"):
-                    continue
-                check(item.get("Dimensions") == named[name].get("Dimensions"),
-                      f"XDMF dims of {name}")
-                rows = [ln for ln in named[name].text.split("\n") if ln.strip()]
-                check(len(rows) == int(item.get("Dimensions").split()[0]), f"XDMF rows of {name}")
+            for item in wall.iter("DataItem"):
+                rows = [ln for ln in (item.text or "").split("\n") if ln.strip()]
+                check(item.get("Format") == "XML" and
+                      len(rows) == int(item.get("Dimensions").split()[0]),
+                      f"XDMF {wall.get('Name')}: inline rows match Dimensions")
 
     # inspect --json: one valid object with the same numbers.
     with open(a.json) as js:

@@ -59,8 +59,8 @@ TEST(ParaView, LoadsTheRunAndSurfaceSidecarsWithTheirWalls) {
   const auto& silo = *reader.info().silo;
   const std::string script = SILOSENSE_SOURCE_DIR "/tests/apps/check_paraview.py";
   const std::string common =
-      fmt::format("--times {} --radius {:.9g} --height {:.9g} --floor {:.9g}", times,
-                  silo.radius_m, silo.height_m, silo.floor_z_m);
+      fmt::format("--times {} --radius {:.9g} --height {:.9g} --floor {:.9g}", times, silo.radius_m,
+                  silo.height_m, silo.floor_z_m);
   const auto r = run_command(
       pvpython, fmt::format("{} --run {} --grains {} --gates centre@0.2 {}", quoted(script),
                             quoted(io::xdmf_path_for(run)), grains, common));

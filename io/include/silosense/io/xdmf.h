@@ -8,12 +8,9 @@
 
 namespace silosense::io {
 
-// The meshes' points and triangles as inline XML DataItems, to sit once in the <Domain>; each
-// is named "<mesh>_points" / "<mesh>_triangles" for xdmf_wall_grids to reference.
-std::string xdmf_wall_data(const std::vector<WallMesh>& meshes);
-
 // The wall grids of one time step at frame time `time_s` (to go inside that step's spatial
-// collection), referencing the data of xdmf_wall_data by XPath. Every mesh has a grid at every
+// collection), the points and triangles inline (ParaView 5.11's XDMF 3 reader follows neither
+// XDMF 2 references nor XInclude pointers). Every mesh has a grid at every
 // step, so ParaView's block structure stays the same over time; a mesh hidden at `time_s` (an
 // open gate's cover) has no triangles then.
 std::string xdmf_wall_grids(const std::vector<WallMesh>& meshes, double time_s);
