@@ -129,11 +129,15 @@ def main():
     grids = coll.findall("Grid") if coll is not None else []
     check(len(grids) == len(steps), f"{len(grids)} XDMF grids for {len(steps)} frames")
     for k, grid in enumerate(grids):
+        check(grid.get("CollectionType") == "Spatial", f"XDMF grid {k}: a spatial collection")
         check(np.isclose(float(grid.find("Time").get("Value")), steps[k] * a.timestep_s,
                          rtol=1e-8), f"XDMF time of grid {k}")
-        n = int(grid.find("Topology").get("NumberOfElements"))
+        particles = grid.find("Grid[@Name='particles']")
+        if not check(particles is not None, f"XDMF grid {k}: a particles grid"):
+            continue
+        n = int(particles.find("Topology").get("NumberOfElements"))
         check(n == len(dump[steps[k]]["id"]), f"XDMF grid {k} element count")
-        items = grid.findall(".//DataItem")
+        items = particles.findall(".//DataItem")
         check(len(items) == 5, f"XDMF grid {k}: 5 DataItems")
         for item in items:
             file_name, _, path = item.text.strip().partition(":")
@@ -145,6 +149,16 @@ def main():
             dims = tuple(int(v) for v in item.get("Dimensions").split())
             check(dims == f[path].shape, f"XDMF dims {dims} of {path} != {f[path].shape}")
             check(item.get("Format") == "HDF", f"XDMF format of {path}")
+        walls = [g for g in grid.findall("Grid") if g.get("Name") != "particles"]
+        names = [g.get("Name") for g in walls]
+        check(names[:2] == ["wall", "floor"] and all(x.startswith("gate_") for x in names[2:]),
+              f"XDMF grid {k}: the wall meshes {names}")
+        for wall in walls:
+            for item in wall.iter("DataItem"):
+                rows = [ln for ln in (item.text or "").split("\n") if ln.strip()]
+                check(item.get("Format") == "XML" and
+                      len(rows) == int(item.get("Dimensions").split()[0]),
+                      f"XDMF {wall.get('Name')}: inline rows match Dimensions")
 
     # inspect --json: one valid object with the same numbers.
     with open(a.json) as js:

@@ -26,3 +26,7 @@ silosense_test(scenario_hopper_spec_tests SOURCES test_hopper_spec.cpp LIBS silo
 silosense_test(scenario_hopper_flow_tests SOURCES test_hopper_flow.cpp
                LIBS silosense::scenario silosense::surface silosense::report
                LABEL verification TIMEOUT 1800)
+# Filling as a stage with frames: the growing heap of small_fill_centric and
+# small_fill_eccentric (pluviation with fill.frame_interval_s).
+silosense_test(scenario_fill_frames_tests SOURCES test_fill_frames.cpp
+               LIBS silosense::scenario silosense::surface LABEL regression TIMEOUT 600)

@@ -77,6 +77,13 @@ struct HistorySample {
   std::int64_t contacts = 0;
 };
 
+// The stage of the silo run a frame belongs to: the frame attribute "stage" (optional; absent
+// in files written before it existed, and in imported runs: then empty, read as discharge or
+// unknown).
+inline constexpr const char* kStageFill = "fill";
+inline constexpr const char* kStageSettle = "settle";
+inline constexpr const char* kStageDischarge = "discharge";
+
 struct FrameMeta {
   std::string name;  // "000042"
   double time_s = 0.0;
@@ -84,6 +91,7 @@ struct FrameMeta {
   double discharged_mass_kg = 0.0;
   std::size_t particle_count = 0;
   bool has_wall_contacts = false;  // the frame holds /wall_contacts
+  std::string stage;  // kStageFill, kStageSettle, kStageDischarge, or empty (unknown)
 };
 
 // The grains' contacts with the walls at one frame (docs/formats.md, "Wall contacts"), one row
@@ -114,6 +122,7 @@ struct Frame {
   double time_s = 0.0;
   std::int64_t step = 0;
   double discharged_mass_kg = 0.0;
+  std::string stage;  // as FrameMeta::stage; written only when not empty
   std::vector<std::int64_t> id;
   std::vector<Vec3> position;
   std::vector<double> radius;
