@@ -209,6 +209,7 @@ io::WallContacts Engine::wall_contacts() const {
     const char* kind = wall.is_cylinder() ? "cylinder"
                        : wall.is_plane()  ? "plane"
                        : wall.is_floor()  ? "floor"
+                       : wall.is_cone()   ? "cone"
                                           : "polygon";
     c.walls.push_back(
         {s.wall_names[w], kind, s.materials[static_cast<std::size_t>(s.wall_material[w])].name});

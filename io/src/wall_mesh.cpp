@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "silosense/io/silo_shape.h"
+
 namespace silosense::io {
 
 namespace {
@@ -121,14 +123,32 @@ std::vector<WallMesh> silo_wall_meshes(const SiloGeometry& silo, int segments) {
   segments = std::max(segments, 8);
   const double R = silo.radius_m, z = silo.floor_z_m;
   std::vector<WallMesh> out;
-  out.push_back(frustum_mesh("wall", 0.0, 0.0, z, R, z + silo.height_m, R, segments));
-  // Further pieces of the geometry go here, each a WallMesh of its own: a conical hopper below
-  // the floor (frustum_mesh from the outlet to the wall's foot, its outlet then the floor's
-  // disk) and a conical roof over the wall (frustum_mesh from the wall's top to the apex).
+  const double depth = hopper_depth_m(silo);
+  out.push_back(frustum_mesh("wall", 0.0, 0.0, z + depth, R, z + silo.height_m, R, segments));
+  if (silo.hopper) {
+    // From the outlet circle up to the wall's foot; an eccentric outlet makes it oblique.
+    const Hopper& h = *silo.hopper;
+    WallMesh m = frustum_mesh("hopper", 0.0, 0.0, z, h.outlet_radius_m, z + depth, R, segments);
+    for (std::size_t k = 0; k < m.points.size(); k += 2) {
+      m.points[k][0] += h.outlet_x_m;
+      m.points[k][1] += h.outlet_y_m;
+    }
+    out.push_back(std::move(m));
+  }
+  if (silo.roof_angle_deg > 0.0) {
+    const double eaves = z + silo.height_m;
+    const double apex = eaves + R * std::tan(silo.roof_angle_deg * std::numbers::pi / 180.0);
+    out.push_back(frustum_mesh("roof", 0.0, 0.0, eaves, R, apex, 0.0, segments));
+  }
 
   // The floor: the disk, then each gate's opening cut from every piece so far. Slivers far
   // below a grid cell of the smallest gate are dropped.
-  const Polygon disk = circle(0.0, 0.0, R, segments);
+  // Under a hopper the floor is the outlet's plane only: its disk is the outlet.
+  // (with the circle of the outlet gate's polygon, so that cutting it leaves no sliver).
+  const Polygon disk = silo.hopper
+                           ? circle(silo.hopper->outlet_x_m, silo.hopper->outlet_y_m,
+                                    silo.hopper->outlet_radius_m, std::max(segments / 2, 16))
+                           : circle(0.0, 0.0, R, segments);
   const double min_area = 1e-12 * R * R;
   std::vector<Polygon> floor{disk};
   std::vector<Polygon> covers;

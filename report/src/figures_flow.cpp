@@ -31,8 +31,7 @@ Figure flow_section_figure(const flow::FlowResult& r, std::size_t pos, const std
   std::string boundary = "# u_m z_m\n";
   const double ug = [&] {
     for (const auto& g : r.run.silo.gates)
-      if (g.open_time_s <= f.time_s)
-        return s.dir_x * g.center_x_m + s.dir_y * g.center_y_m;
+      if (g.open_time_s <= f.time_s) return s.dir_x * g.center_x_m + s.dir_y * g.center_y_m;
     return 0.0;
   }();
   for (int side : {-1, 1}) {
@@ -52,8 +51,7 @@ Figure flow_section_figure(const flow::FlowResult& r, std::size_t pos, const std
       "m/s, {:.0f} % of the outlet speed). Mass-flow index {} ({} flow).",
       s.slab_m, s.cell_m, f.frame, f.time_s, f.discharged_mass_kg, f.stagnant.threshold_m_s,
       100.0 * r.options.stagnant_fraction,
-      std::isfinite(f.mass_flow_index) ? fmt::format("{:.2f}", f.mass_flow_index) : "-",
-      f.pattern);
+      std::isfinite(f.mass_flow_index) ? fmt::format("{:.2f}", f.mass_flow_index) : "-", f.pattern);
   const double R = r.run.silo.radius_m;
   fig.script = gp_style() +
                fmt::format(
@@ -65,8 +63,8 @@ Figure flow_section_figure(const flow::FlowResult& r, std::size_t pos, const std
                    "set key top right opaque\n"
                    "plot {} using 1:2:3 with image notitle, \\\n"
                    "     {} using 1:2 with steps lw 2 lc rgb 'black' title 'stagnant-zone top'\n",
-                   -R, R, r.run.silo.floor_z_m, s.z0_m + static_cast<double>(s.nz) * s.cell_m,
-                   vmin, gp_quote(id + ".dat"), gp_quote(id + "_stagnant.dat"));
+                   -R, R, r.run.silo.floor_z_m, s.z0_m + static_cast<double>(s.nz) * s.cell_m, vmin,
+                   gp_quote(id + ".dat"), gp_quote(id + "_stagnant.dat"));
   return fig;
 }
 
@@ -84,10 +82,10 @@ std::optional<Figure> wall_stress_figure(const flow::FlowResult& r, std::size_t 
     for (const auto& band : f.wall->bands) {
       const double z = 0.5 * (band.z_lo_m + band.z_hi_m);
       if (z > r.run.silo.floor_z_m + f.bed_height_m) break;
-      out += fmt::format("{:.6g} {:.6g} {}\n", z, 1e-3 * band.normal_pa,
-                         std::isfinite(band.janssen_pa)
-                             ? fmt::format("{:.6g}", 1e-3 * band.janssen_pa)
-                             : std::string("NaN"));
+      out +=
+          fmt::format("{:.6g} {:.6g} {}\n", z, 1e-3 * band.normal_pa,
+                      std::isfinite(band.janssen_pa) ? fmt::format("{:.6g}", 1e-3 * band.janssen_pa)
+                                                     : std::string("NaN"));
     }
     return out;
   };

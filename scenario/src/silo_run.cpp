@@ -126,11 +126,13 @@ double bed_porosity(const dem::Engine& e, double R) {
 }
 
 // Grains resting on the rim may overhang the hole; only centres a radius inside it count.
+// A grain whose centre is over an opening rests only on other grains: an arch holds it. (Whole
+// footprints inside the opening missed the arches of a gate about one grain wide.)
 bool material_over_gates(const dem::Engine& e, const io::SiloGeometry& g) {
   const auto& ps = e.particles();
   for (std::size_t i = 0; i < ps.size(); ++i)
     for (const auto& gate : g.gates)
-      if (gate_contains(gate, ps.position[i].x(), ps.position[i].y(), ps.radius[i])) return true;
+      if (gate_contains(gate, ps.position[i].x(), ps.position[i].y())) return true;
   return false;
 }
 

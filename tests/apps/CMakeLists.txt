@@ -30,6 +30,7 @@ silosense_test(apps_liggghts_roundtrip_test SOURCES test_liggghts_roundtrip.cpp
                LIBS silosense::scenario silosense::io fmt::fmt LABEL regression TIMEOUT 600)
 if(TARGET apps_liggghts_roundtrip_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   add_dependencies(apps_liggghts_roundtrip_test silosense)
+endif()
 # ParaView's XDMF reader (pvpython) loads a run's and a surface file's sidecar with the walls;
 # skipped without pvpython.
 silosense_test(apps_paraview_test SOURCES test_paraview.cpp LIBS silosense::io LABEL unit

@@ -17,3 +17,5 @@ silosense_test(io_snapshot_guards_test SOURCES test_snapshot_guards.cpp
 if(TARGET io_snapshot_guards_test)  # absent when SILOSENSE_TEST_LABELS leaves it out
   target_include_directories(io_snapshot_guards_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 endif()
+# The silo's wall meshes for the XDMF sidecars (flat floor, hopper, roof).
+silosense_test(io_wall_mesh_test SOURCES test_wall_mesh.cpp LIBS silosense::io LABEL unit)

@@ -18,12 +18,12 @@ void write_planned(const std::string& dir) {
   std::string members;
   for (const char* m : {"m1-seed-1", "m2-seed-2"}) {
     fs::create_directories(dir + "/wf/members/" + m);
-    members += fmt::format(
-        R"({}{{"name": "{}", "parameters": {{"seed": "1"}}, "status": "pending", )"
-        R"("scenario": "members/{}/scenario.toml", "run": "members/{}/run.h5", )"
-        R"("surface": "members/{}/surface.h5", "log": "members/{}/log.txt", )"
-        R"("wall_time_s": 0.0, "error": ""}})",
-        members.empty() ? "" : ", ", m, m, m, m, m);
+    members +=
+        fmt::format(R"({}{{"name": "{}", "parameters": {{"seed": "1"}}, "status": "pending", )"
+                    R"("scenario": "members/{}/scenario.toml", "run": "members/{}/run.h5", )"
+                    R"("surface": "members/{}/surface.h5", "log": "members/{}/log.txt", )"
+                    R"("wall_time_s": 0.0, "error": ""}})",
+                    members.empty() ? "" : ", ", m, m, m, m, m);
   }
   put_text(dir + "/wf/members/m2-seed-2/log.txt", "$ silosense simulate\nerror: boom\n");
   put_text(dir + "/wf/ensemble.json",
@@ -88,7 +88,8 @@ std::vector<Case> plan_cases() {
                .setup = write_planned,
                .args = "ensemble collect wf -o wf/members.txt",
                .exit_code = 1,
-               .message = {"missing member m1-seed-1: not run", "missing member m2-seed-2: "
+               .message = {"missing member m1-seed-1: not run",
+                           "missing member m2-seed-2: "
                            "error: boom (log: members/m2-seed-2/log.txt)",
                            "0/2 members finished", "no member has finished"},
                .check = [](const std::string& dir, const RunResult&) {

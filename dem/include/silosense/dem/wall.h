@@ -121,6 +121,7 @@ class PreparedWall {
   bool is_cylinder() const { return kind_ == Kind::kCylinder; }
   bool is_plane() const { return kind_ == Kind::kPlane; }
   bool is_floor() const { return kind_ == Kind::kFloor; }
+  bool is_cone() const { return kind_ == Kind::kCone; }
   // Current geometry: a plane's point, a cylinder's radius and axis (x, y).
   const Vec3& plane_point() const { return point_; }
   double cylinder_radius() const { return cylinder_.radius; }

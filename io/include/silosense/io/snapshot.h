@@ -91,7 +91,7 @@ struct FrameMeta {
   double discharged_mass_kg = 0.0;
   std::size_t particle_count = 0;
   bool has_wall_contacts = false;  // the frame holds /wall_contacts
-  std::string stage;  // kStageFill, kStageSettle, kStageDischarge, or empty (unknown)
+  std::string stage;               // kStageFill, kStageSettle, kStageDischarge, or empty (unknown)
 };
 
 // The grains' contacts with the walls at one frame (docs/formats.md, "Wall contacts"), one row
@@ -104,7 +104,7 @@ struct FrameMeta {
 struct WallContacts {
   struct Wall {
     std::string name;      // the wall's name ("wall": the silo's cylinder, "floor")
-    std::string kind;      // "plane", "polygon", "cylinder" or "floor"
+    std::string kind;      // "plane", "polygon", "cylinder", "floor" or "cone" (a hopper)
     std::string material;  // the wall's material (its friction with the grains' gives mu_w)
   };
   std::vector<Wall> walls;         // every wall of the engine, active or not

@@ -13,7 +13,7 @@
 namespace silosense::io {
 
 struct WallMesh {
-  std::string name;  // "wall", "floor", "gate_<gate name>"
+  std::string name;  // "wall", "hopper", "roof", "floor", "gate_<gate name>"
   std::vector<Vec3> points;
   std::vector<std::array<std::int64_t, 3>> triangles;  // indices into points, counter-clockwise
   // Hidden from this time on (frame time, from the gates' opening); a gate cover hides when its
@@ -21,8 +21,11 @@ struct WallMesh {
   double hidden_from_s = std::numeric_limits<double>::infinity();
 };
 
-// The pieces in drawing order: "wall" (the cylinder from the floor to the silo's height),
-// "floor" (the disk less the gates' openings), then "gate_NAME" per gate (the opening, closed).
+// The pieces in drawing order: "wall" (the cylinder from the floor, or a hopper's transition, to
+// the silo's height), "hopper" (from the outlet circle to the wall's foot, oblique for an
+// eccentric outlet) and "roof" (eaves to apex) when the silo has them, "floor" (the disk less
+// the gates' openings; under a hopper the outlet's plane only, so nothing once the outlet is
+// cut), then "gate_NAME" per gate (the opening, closed).
 // `segments` is the number of sides of the polygon standing for the circle of the wall (and of
 // a circular gate).
 std::vector<WallMesh> silo_wall_meshes(const SiloGeometry& silo, int segments = 96);
