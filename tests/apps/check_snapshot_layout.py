@@ -71,7 +71,7 @@ def main():
         check(isinstance(value, bytes), f"root attr {key} is a fixed-length string")
     text = {k: v.decode() if isinstance(v, bytes) else "" for k, v in text.items()}
     check(text["format"] == "silosense-snapshots", "root attr format")
-    check(int(f.attrs.get("version", -1)) == 2, "root attr version == 2")
+    check(int(f.attrs.get("version", -1)) == 3, "root attr version == 3")
     check(text["tool_version"].startswith("silosense "), "tool_version")
     silo = f.get("silo")
     if check(silo is not None, "/silo exists"):
@@ -163,7 +163,7 @@ def main():
     # inspect --json: one valid object with the same numbers.
     with open(a.json) as js:
         info = json.load(js)
-    check(info["format"] == "silosense-snapshots" and info["version"] == 2, "json format")
+    check(info["format"] == "silosense-snapshots" and info["version"] == 3, "json format")
     check(info["frame_count"] == len(steps) and len(info["frames"]) == len(steps), "json count")
     check(info["history_length"] == len(steps), "json history_length")
     check(info["silo"]["radius_m"] == 0.5, "json silo radius")

@@ -45,7 +45,7 @@ TEST(CliImport, ImportThenInspectJson) {
   EXPECT_EQ(js.out.front(), '{');
   EXPECT_EQ(js.out.substr(js.out.size() - 2), "}\n");
   for (const char* expected :
-       {"\"format\": \"silosense-snapshots\"", "\"version\": 2", "\"scenario_name\": \"peer_run\"",
+       {"\"format\": \"silosense-snapshots\"", "\"version\": 3", "\"scenario_name\": \"peer_run\"",
         "\"tool_version\": \"silosense ", "\"radius_m\": 0.5", "\"height_m\": 1.5",
         "\"floor_z_m\": 0", "\"gates\": []", "\"materials\": []", "\"history_length\": 3",
         "\"frame_count\": 3", "\"name\": \"000002\"", "\"time_s\": 0.1", "\"step\": 10000",
@@ -67,7 +67,7 @@ TEST(CliImport, ImportThenInspectJson) {
 
   const auto text = run_silosense("inspect " + quoted(out));
   ASSERT_EQ(text.code, 0) << text.err;
-  EXPECT_THAT(text.out, HasSubstr("silosense-snapshots, version 2"));
+  EXPECT_THAT(text.out, HasSubstr("silosense-snapshots, version 3"));
   EXPECT_THAT(text.out, HasSubstr("radius 0.5 m (diameter 1 m), height 1.5 m"));
   EXPECT_THAT(text.out, HasSubstr("frames        3"));
   EXPECT_THAT(text.out, HasSubstr("history       3 samples"));

@@ -81,7 +81,8 @@ void make_variable(hid_t obj, const char* name) {
 
 }  // namespace
 
-TEST(SnapshotGuards, StringsAreFixedLengthInVersion2) {
+// Fixed-length strings since version 2; the writer writes the current version.
+TEST(SnapshotGuards, StringsAreFixedLengthFromVersion2On) {
   const auto path = temp_path("run.h5");
   { io::SnapshotWriter w(path, info_with_silo()); }
   {
@@ -91,9 +92,9 @@ TEST(SnapshotGuards, StringsAreFixedLengthInVersion2) {
       h5::Handle type(H5Aget_type(attr.get()));
       EXPECT_EQ(H5Tis_variable_str(type.get()), 0) << name;
     }
-    EXPECT_EQ(h5::read_attr_int(file.get(), "version"), 2);
+    EXPECT_EQ(h5::read_attr_int(file.get(), "version"), io::kSnapshotVersion);
   }
-  EXPECT_EQ(io::SnapshotReader(path).info().format_version, 2);
+  EXPECT_EQ(io::SnapshotReader(path).info().format_version, io::kSnapshotVersion);
 }
 
 TEST(SnapshotGuards, Version1FileWithVariableLengthStringsIsRead) {
