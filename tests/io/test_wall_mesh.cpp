@@ -53,8 +53,7 @@ TEST(WallMesh, FlatSiloHasItsWallFloorLessTheGateAndTheCover) {
 TEST(WallMesh, HopperRunsFromTheOutletToTheWallsFootAndTheRoofToItsApex) {
   SiloGeometry s{.radius_m = 0.2, .height_m = 0.8, .floor_z_m = 0.1};
   s.hopper = Hopper{.half_angle_deg = 30.0, .outlet_radius_m = 0.04, .outlet_x_m = 0.05};
-  s.gates.push_back({.name = "outlet", .shape = "circle", .center_x_m = 0.05,
-                     .radius_m = 0.04});
+  s.gates.push_back({.name = "outlet", .shape = "circle", .center_x_m = 0.05, .radius_m = 0.04});
   s.roof_angle_deg = 20.0;
   const double depth = hopper_depth_m(s);
   ASSERT_GT(depth, 0.0);
