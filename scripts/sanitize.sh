@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the tests with AddressSanitizer + UndefinedBehaviorSanitizer into build-asan/ and runs
-# the unit tests there. -O0: it compiles in about half the time of -O1 under the sanitizers
-# (the build, not the tests, is most of this step), and the tests are bound by process starts,
-# HDF5 and python fixtures rather than by our code's speed.
+# the unit tests there. -O0: under the sanitizers a file compiles in about half the time it takes
+# at -O1 (json_reader.cpp 12.7 s against 21.0 s, its test 16.4 s against 32.6 s), and the build
+# is most of this step.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
