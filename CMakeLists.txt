@@ -46,6 +46,14 @@ add_subdirectory(inventory)
 add_subdirectory(flow)
 add_subdirectory(report)
 add_subdirectory(apps)
+if(SILOSENSE_SANITIZE)
+  # The sanitizer build compiles at the build type's level (-O0 in scripts/sanitize.sh, half the
+  # compile time of -O1) except where the tests spend their time: stepping grains, triangulating
+  # surfaces and searching layouts, which at -O0 outran the reliability cases' time limits.
+  foreach(hot silosense_dem silosense_scenario silosense_surface silosense_optimize)
+    target_compile_options(${hot} PRIVATE -O1)
+  endforeach()
+endif()
 include(cmake/Install.cmake)
 if(SILOSENSE_BUILD_TESTS)
   enable_testing()
