@@ -2,7 +2,7 @@
 # Builds the tests with AddressSanitizer + UndefinedBehaviorSanitizer into build-asan/ and runs
 # the unit tests there. -O0: under the sanitizers a file compiles in about half the time it takes
 # at -O1 (json_reader.cpp 12.7 s against 21.0 s, its test 16.4 s against 32.6 s), and the build
-# is most of this step.
+# is most of this step. The modules the tests spend their time in stay at -O1 (CMakeLists.txt).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
