@@ -72,11 +72,13 @@ Case full_disk(const std::string& name, std::vector<std::string> fixtures, std::
   c.fixtures = std::move(fixtures);
   c.args = "--version";
   c.exit_code = 0;
-  c.timeout_s = 60;
+  // A guard against a hang only: a simulation under the sanitizers needs a minute or more to
+  // reach its first frame.
+  c.timeout_s = 240;
   c.check = [args, kib, message, absent, temporaries_checked](const std::string& dir,
                                                               const RunResult&) {
     const std::string cmd = fmt::format(
-        "cd {} && timeout -s KILL 60 bash -c \"trap '' XFSZ; ulimit -f {}; exec {} {}\" "
+        "cd {} && timeout -s KILL 240 bash -c \"trap '' XFSZ; ulimit -f {}; exec {} {}\" "
         ">disk_out.txt 2>disk_err.txt",
         quoted(dir), kib, quoted(kSilosense), args);
     const int status = std::system(cmd.c_str());
