@@ -218,10 +218,16 @@ int run_silo_simulate(SimulateArgs& a, const std::string& text, const std::strin
   // The run is complete: its checkpoint would only resume a finished run.
   if (!options.checkpoint_path.empty()) remove_checkpoint(options.checkpoint_path);
   fmt::print("{}\n", summary.message);
+  // The fill's rate only when this process ran it (a resumed run's fill is in its checkpoint).
+  const std::string fill_rate =
+      summary.fill_wall_s > 0.0
+          ? fmt::format(", {:.3g} particle-steps/s over {:.1f} s",
+                        summary.fill_particle_steps / summary.fill_wall_s, summary.fill_wall_s)
+          : "";
   fmt::print(
-      "fill: {} grains (radius scale {:.3f}), settled {} after {:.3g} s ({} steps, "
+      "fill: {} grains (radius scale {:.3f}{}), settled {} after {:.3g} s ({} steps, "
       "mechanical ratio {:.2e}); bed height {:.3f} m, porosity {:.3f}\n",
-      summary.particles_generated, summary.radius_scale,
+      summary.particles_generated, summary.radius_scale, fill_rate,
       summary.settled ? "yes" : "NO (settle.max_time_s reached)", summary.settle_time_s,
       summary.settle_steps, summary.settled_mechanical_ratio, summary.bed_height_m,
       summary.bed_porosity);

@@ -75,6 +75,8 @@ void save_driver_state(const SiloDriverState& st, io::Checkpoint& c) {
   c.put_int("silo.summary.particles_generated", static_cast<std::int64_t>(s.particles_generated));
   c.put_real("silo.summary.radius_scale", s.radius_scale);
   c.put_real("silo.summary.fill_time_s", s.fill_time_s);
+  c.put_real("silo.summary.fill_wall_s", s.fill_wall_s);
+  c.put_real("silo.summary.fill_particle_steps", s.fill_particle_steps);
   c.put_real("silo.summary.settle_time_s", s.settle_time_s);
   c.put_int("silo.summary.settle_steps", s.settle_steps);
   c.put_int("silo.summary.settled", s.settled ? 1 : 0);
@@ -127,6 +129,11 @@ SiloDriverState load_driver_state(const io::Checkpoint& c, std::size_t gates) {
   s.particles_generated = count(c, "silo.summary.particles_generated");
   s.radius_scale = c.real("silo.summary.radius_scale");
   s.fill_time_s = c.real("silo.summary.fill_time_s");
+  // Checkpoints from before the fill's throughput was kept have neither entry: 0.
+  if (c.has("silo.summary.fill_wall_s")) {
+    s.fill_wall_s = c.real("silo.summary.fill_wall_s");
+    s.fill_particle_steps = c.real("silo.summary.fill_particle_steps");
+  }
   s.settle_time_s = c.real("silo.summary.settle_time_s");
   s.settle_steps = c.integer("silo.summary.settle_steps");
   s.settled = c.integer("silo.summary.settled") != 0;

@@ -97,7 +97,8 @@ double bed_top(const dem::Engine& e) {
 // Bulk porosity under the bed's mean height. The top is taken per column of width about one
 // grain diameter (a column holds a grain centre), coarse but enough for a summary line; the
 // surface stage measures the bed properly.
-double bed_porosity(const dem::Engine& e, double R) {
+double bed_porosity(const dem::Engine& e, const io::SiloGeometry& g) {
+  const double R = g.radius_m;
   const auto& ps = e.particles();
   double rmax = 0.0, solid = 0.0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -112,7 +113,7 @@ double bed_porosity(const dem::Engine& e, double R) {
     const int ix = std::clamp(static_cast<int>((p.x() + R) / (2 * R) * n), 0, n - 1);
     const int iy = std::clamp(static_cast<int>((p.y() + R) / (2 * R) * n), 0, n - 1);
     auto& t = top[static_cast<std::size_t>(iy * n + ix)];
-    t = std::max(t, p.z() + ps.radius[i]);
+    t = std::max(t, p.z() + ps.radius[i] - g.floor_z_m);
   }
   double sum = 0.0;
   int count = 0;
@@ -121,7 +122,9 @@ double bed_porosity(const dem::Engine& e, double R) {
       sum += t;
       ++count;
     }
-  const double bulk = std::numbers::pi * R * R * (count ? sum / count : 0.0);
+  // Under the mean top, less what a hopper's cone walls fill below it.
+  const double bulk =
+      std::numbers::pi * R * R * (count ? sum / count : 0.0) - io::bottom_solid_volume_m3(g);
   return bulk > 0 ? 1.0 - solid / bulk : 0.0;
 }
 
@@ -158,9 +161,15 @@ class SiloDriver {
     if (options_.resume) {
       resume(*options_.resume);
     } else {
-      dem::Engine e = s_.silo.fill.method == FillSpec::Method::kPluviation
-                          ? fill_pluviation(s_, walls_, st_.summary, rng_, rep_, &fill_frames_)
-                          : fill_radius_expansion(s_, walls_, st_.summary, rng_, rep_);
+      // The fill's engines take the thread count from the scenario: the caller's goes there too.
+      const double steps0 = rep_.particle_steps(), wall0 = rep_.wall_time();
+      SiloScenario fs = s_;
+      if (options_.threads > 0) fs.system.run.threads = options_.threads;
+      dem::Engine e = fs.silo.fill.method == FillSpec::Method::kPluviation
+                          ? fill_pluviation(fs, walls_, st_.summary, rng_, rep_, &fill_frames_)
+                          : fill_radius_expansion(fs, walls_, st_.summary, rng_, rep_);
+      st_.summary.fill_wall_s = rep_.wall_time() - wall0;
+      st_.summary.fill_particle_steps = rep_.particle_steps() - steps0;
       e_.emplace(std::move(e));
       st_.phase = SiloPhase::kSettle;
       st_.t_settle0 = e_->time_s();
@@ -277,7 +286,7 @@ class SiloDriver {
     sum.settle_steps = e.step_index() - st_.step_settle0;
     sum.settled_mechanical_ratio = e.mechanical_ratio();
     sum.bed_height_m = bed_top(e);
-    sum.bed_porosity = bed_porosity(e, s_.silo.geometry.radius_m);
+    sum.bed_porosity = bed_porosity(e, s_.silo.geometry);
     sum.initial_mass_kg = e.total_mass_kg();
   }
 

@@ -109,7 +109,9 @@ std::string preset() { return silosense::dem::testing::preset_text("small_hopper
 
 // Regression: the preset fills its hopper and cylinder, discharges through the outlet to its
 // stop fraction, and the surface stage's volume of the settled bed gives a bulk porosity in the
-// range of a random packing of spheres (0.36-0.46: the true volume counts the hopper).
+// range of a random packing of spheres (0.36-0.46: the true volume counts the hopper). The run
+// summary's coarse porosity (column tops, less the cone walls' solid bottom) agrees with it
+// within 0.03.
 TEST(HopperRun, SmallHopperPresetDischargesThroughItsOutlet) {
   const Ran r = run(preset(), "small_hopper");
   std::printf("small_hopper: %s\n", r.summary.message.c_str());
@@ -118,6 +120,9 @@ TEST(HopperRun, SmallHopperPresetDischargesThroughItsOutlet) {
   const double rho_b = bulk_density(r, 820.0);
   EXPECT_GT(1.0 - rho_b / 820.0, 0.36);
   EXPECT_LT(1.0 - rho_b / 820.0, 0.46);
+  std::printf("porosity: surface stage %.3f, run summary %.3f\n", 1.0 - rho_b / 820.0,
+              r.summary.bed_porosity);
+  EXPECT_NEAR(r.summary.bed_porosity, 1.0 - rho_b / 820.0, 0.03);
 }
 
 // Beverloo's law with Rose & Tanaka's hopper factor (report/beverloo.h; Nedderman et al., Chem.
@@ -168,9 +173,10 @@ TEST(HopperRun, BeverlooExponentOverThreeOutletSizes) {
 
 // Verification, failing and so disabled (open on the flow and geometry issue): each outlet's rate
 // within 35 % of the form (grains this coarse, D/d of 5, sit at the edge of Beverloo's range).
-// Measured 1.37-1.50 times the form: C near 0.8-0.87 rather than 0.58 (the flat-floor presets
-// give 1.24-1.27 with the same C); the soft springs, the coarse grains and the small bed are the
-// suspects, none yet checked.
+// Measured 1.37-1.50 times the form. The same grains through the same outlet in a flat floor
+// give 0.89 of the flat form, so the hopper's gain is what differs: 1.56 over the flat floor at
+// 30 deg, where Rose & Tanaka's F is 1.04 for the stagnant zone measured in a flat silo
+// (docs/validation.md, "Hoppers", has the series over half-angles).
 TEST(HopperRun, DISABLED_BeverlooHopperFormRateOverThreeOutletSizes) {
   for (const OutletRate& o : rates_over_three_outlets())
     EXPECT_NEAR(o.measured_kg_s / o.beverloo_kg_s, 1.0, 0.35) << "outlet " << o.outlet_m;

@@ -66,9 +66,11 @@ const char* to_string(DischargeEnd end);
 
 struct SiloRunSummary {
   std::size_t particles_generated = 0;
-  double radius_scale = 1.0;   // final radii / the scenario's radii (radius expansion)
-  double fill_time_s = 0.0;    // simulated
-  double settle_time_s = 0.0;  // simulated, to the settling criterion
+  double radius_scale = 1.0;  // final radii / the scenario's radii (radius expansion)
+  double fill_time_s = 0.0;   // simulated
+  double fill_wall_s = 0.0;   // wall-clock seconds the fill took (0: from a checkpoint without it)
+  double fill_particle_steps = 0.0;  // grain steps of the fill, summed over its engines
+  double settle_time_s = 0.0;        // simulated, to the settling criterion
   std::int64_t settle_steps = 0;
   bool settled = false;  // the criterion was met within settle.max_time_s
   double settled_mechanical_ratio = 0.0;
