@@ -98,6 +98,54 @@ TEST(EstimatorVerification, FlatSurfaceOverAHopperIsExactForEveryEstimator) {
   }
 }
 
+// Reference: a level bed at h below a hopper's transition holds io::volume_below_m3(h), the
+// frustum under h. Where no grain lies a sensor reads the cone's wall, so the surface it reads is
+// max(h, the bottom's height) and a geometric estimate, the readings integrated over the disc
+// less the solid bottom, is a quadrature of that surface's volume: the Voronoi estimate of a
+// scattered layout converges to the frustum as sensors are added, within 3 % of it at 400
+// sensors (the kink where the level meets the cone is what is left), and an empty hopper, read
+// at its wall everywhere, gives nearly nothing (within 1 % of the hopper's volume). Few sensors
+// are not exact: one at the axis (the mean height) counts the cone's annulus as level and misses
+// by more than a third (here it goes negative), which the optimizer sees in any such snapshot it
+// is given.
+TEST(EstimatorVerification, LevelBelowAHopperTransitionIsAQuadratureOfTheConeReadings) {
+  io::SiloGeometry silo;
+  silo.radius_m = kRadius;
+  silo.height_m = 4.0 * kRadius;
+  silo.hopper = io::Hopper{30.0, 0.25 * kRadius, 0.0, 0.0};
+  const double depth = io::hopper_depth_m(silo);
+  const double solid = io::bottom_solid_volume_m3(silo);
+  const double hopper = io::volume_below_m3(silo, depth);
+  auto read_surface = [&silo](double h) {
+    return [&silo, h](double x, double y) { return std::max(h, io::bottom_height_at(silo, x, y)); };
+  };
+  auto estimate = [&](double h, EstimatorKind kind, const Layout& l) {
+    io::HeightField f = make_field(read_surface(h), "level", 400);
+    f.reference_volume_m3 = io::volume_below_m3(silo, h);
+    ObjectiveOptions o;
+    o.estimator.kind = kind;
+    o.estimator.repose_angle_deg = 0.0;
+    o.estimator.bottom_solid_m3 = solid;
+    const std::vector<io::HeightField> fields{f};
+    const Objective obj(fields, bilinear_sampler(), o);
+    return obj.evaluate_on(l, fields).snapshots[0].estimate_m3;
+  };
+  const double h = 0.5 * depth, truth = io::volume_below_m3(silo, h);
+  double last_error = 1e300;
+  for (int k : {25, 100, 400}) {
+    const double e = std::abs(estimate(h, EstimatorKind::kAreaWeighted, scattered(k)) - truth);
+    std::printf("level at half the hopper depth, voronoi k = %d: %.2f %% of the frustum\n", k,
+                100.0 * e / truth);
+    EXPECT_LT(e, last_error) << "k = " << k;
+    last_error = e;
+  }
+  EXPECT_LT(last_error / truth, 0.03);
+  EXPECT_LT(std::abs(estimate(0.0, EstimatorKind::kAreaWeighted, scattered(400))) / hopper, 0.01);
+  const double one = estimate(h, EstimatorKind::kMeanHeight, center_point(kRadius));
+  std::printf("one sensor at the axis: %.3f against %.3f m3\n", one, truth);
+  EXPECT_GT(std::abs(one - truth) / truth, 1.0 / 3.0);
+}
+
 // Reference: thesis_parameters.md "Why 1/6 D": for h = h0 + s r the disk mean is h(2R/3), so
 // the mean of any ring of sensors at r = 2R/3 is exact. Truth: polar quadrature of the analytic
 // cone; readings: bilinear on a 201-node grid. Tolerance 1e-3 relative.
