@@ -98,7 +98,7 @@ Rate rate(Engine& e, int threads, int steps) {
   const std::size_t rebuilds = e.neighbor_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  for (int k = 0; k < steps; ++k) e.step();
+  e.run_steps(steps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // CPU time of all threads: on a shared machine wall time also counts other people's jobs.
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -296,7 +296,7 @@ int load(int busy, int count, int steps, int rounds, double settle_s) {
       if (c.loaded) usleep(20000);  // let the scheduler spread the busy processes
       e.set_threads(c.threads);
       const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < steps; ++k) e.step();
+      e.run_steps(steps);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       c.rates.push_back(static_cast<double>(e.particle_count()) * steps / s);
       std::printf("  %s %.3g", c.name, c.rates.back());

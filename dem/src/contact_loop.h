@@ -2,6 +2,8 @@
 // The hot loop, one instantiation per contact model. Pass 1 evaluates every listed pair and
 // writes its own slot; pass 2 gathers, per particle and in list order, its pair slots, its wall
 // contacts and gravity. Each pass writes disjoint memory, so any thread count gives the same bits.
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -12,6 +14,24 @@
 #include "silosense/dem/contact_model.h"
 
 namespace silosense::dem {
+
+// A pass-2 `after` that returns a value per particle, of which the pass keeps the largest:
+// each chunk offers its own, so threads meet on `largest` a few times per pass, not per
+// particle. The maximum does not depend on which thread ran which chunk.
+template <class F>
+struct MaxAfter {
+  F f;
+  std::atomic<double>* largest;
+  void offer(double v) const {
+    double seen = largest->load(std::memory_order_relaxed);
+    while (v > seen && !largest->compare_exchange_weak(seen, v, std::memory_order_relaxed)) {
+    }
+  }
+};
+template <class T>
+struct IsMaxAfter : std::false_type {};
+template <class F>
+struct IsMaxAfter<MaxAfter<F>> : std::true_type {};
 
 template <ContactModel M>
 class ContactLoop {
@@ -243,13 +263,23 @@ class ContactLoop {
 #endif
 
   // Pass 2 for particles [lo, hi), each followed by `after(i)`: one inlined loop, so the arrays'
-  // addresses stay in registers instead of being reloaded after a call per particle.
+  // addresses stay in registers instead of being reloaded after a call per particle. A MaxAfter
+  // also keeps the largest value its calls return (per chunk, then once into its atomic).
   template <class After>
   [[gnu::flatten]] void gather_rows(EngineState& s, std::size_t lo, std::size_t hi,
                                     After& after) const {
-    for (std::size_t i = lo; i < hi; ++i) {
-      gather(s, i);
-      after(i);
+    if constexpr (IsMaxAfter<After>::value) {
+      double largest = 0.0;
+      for (std::size_t i = lo; i < hi; ++i) {
+        gather(s, i);
+        largest = std::max(largest, after.f(i));
+      }
+      after.offer(largest);
+    } else {
+      for (std::size_t i = lo; i < hi; ++i) {
+        gather(s, i);
+        after(i);
+      }
     }
   }
 

@@ -10,7 +10,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -390,71 +392,116 @@ void Engine::Impl::rebuild(const std::vector<char>* erase) {
   ++s.rebuilds;
 }
 
-void Engine::step() {
-  EngineState& s = impl_->s;
-  ParticleStore& p = s.particles;
-  bool rebuild = false;
+namespace {
+
+// Walls whose removal time has come are switched off; true when one was (the lists change).
+bool remove_due_walls(EngineState& s) {
+  bool removed = false;
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     if (s.wall_active[w] && s.wall_remove_at[w] && s.time >= *s.wall_remove_at[w] - 0.5 * s.dt) {
       s.wall_active[w] = 0;
-      rebuild = true;
+      removed = true;
     }
   }
-
-  const double dt = s.dt;
-  const double half = 0.5 * dt;
-  const double alpha = s.run.local_damping;
-  // Kick, drift and the largest displacement since the last list build, in one pass. Without
-  // local damping (all of a discharge) the damping term is compiled out: damped(f, v, 0) is f.
-  auto kick_drift = [&](auto damp) {
-    // Locals, stored once at the end: the arrays might alias as far as the compiler knows, so
-    // in-place updates would be reloaded after every store.
-    return parallel_max(s.threads, p.size(), [&](std::size_t i) {
-      const Vec3 a = damp(p.force[i], p.velocity[i]) * p.inv_mass[i];
-      const Vec3 b = damp(p.torque[i], p.angular_velocity[i]) * p.inv_inertia[i];
-      const Vec3 v = p.velocity[i] + half * a;
-      const Vec3 w = p.angular_velocity[i] + half * b;
-      const Vec3 x = p.position[i] + dt * v;
-      const double d2 = (x - s.lists.position_at_build[i]).squaredNorm();
-      p.velocity[i] = v;
-      p.angular_velocity[i] = w;
-      p.position[i] = x;
-      p.velocity_pred[i] = v + half * a;
-      p.angular_velocity_pred[i] = w + half * b;
-      return d2 == d2 ? d2 : std::numeric_limits<double>::infinity();  // NaN forces a rebuild
-    });
-  };
-  auto undamped = [](const Vec3& f, const Vec3&) { return f; };
-  auto local = [alpha](const Vec3& f, const Vec3& v) { return damped(f, v, alpha); };
-  const double moved = alpha == 0.0 ? kick_drift(undamped) : kick_drift(local);
-  s.particle_steps += static_cast<double>(p.size());
-  ++s.step;
-  s.time = static_cast<double>(s.step) * dt;
-  if (advance_walls(s)) rebuild = true;
-
-  // A non-finite position would size the cell grid from NaN: fail with the guard's message
-  // (which names the time step) before the lists are built.
-  if (!std::isfinite(moved)) check_guards();
-  if (rebuild || moved > 0.25 * s.skin * s.skin) impl_->rebuild();
-  // Forces, then the closing half kick of each particle inside the same pass.
-  auto kick = [&](auto damp) {
-    impl_->compute_forces([&](std::size_t i) {
-      p.velocity[i] += half * damp(p.force[i], p.velocity_pred[i]) * p.inv_mass[i];
-      p.angular_velocity[i] +=
-          half * damp(p.torque[i], p.angular_velocity_pred[i]) * p.inv_inertia[i];
-    });
-  };
-  if (alpha == 0.0) {
-    kick(undamped);
-  } else {
-    kick(local);
-  }
-  if (s.step % s.run.guard_every_steps == 0) check_guards();
+  return removed;
 }
 
+// The opening half kick and the drift of particle i, and the predicted velocities the dashpots
+// use; returns its squared displacement since the last list build (infinite for NaN, which forces
+// a rebuild). Locals, stored once at the end: the arrays might alias as far as the compiler
+// knows, so in-place updates would be reloaded after every store.
+template <class Damp>
+[[gnu::always_inline]] inline double open_particle(ParticleStore& p, const NeighborLists& lists,
+                                                   std::size_t i, double dt, Damp damp) {
+  const double half = 0.5 * dt;
+  const Vec3 a = damp(p.force[i], p.velocity[i]) * p.inv_mass[i];
+  const Vec3 b = damp(p.torque[i], p.angular_velocity[i]) * p.inv_inertia[i];
+  const Vec3 v = p.velocity[i] + half * a;
+  const Vec3 w = p.angular_velocity[i] + half * b;
+  const Vec3 x = p.position[i] + dt * v;
+  const double d2 = (x - lists.position_at_build[i]).squaredNorm();
+  p.velocity[i] = v;
+  p.angular_velocity[i] = w;
+  p.position[i] = x;
+  p.velocity_pred[i] = v + half * a;
+  p.angular_velocity_pred[i] = w + half * b;
+  return d2 == d2 ? d2 : std::numeric_limits<double>::infinity();
+}
+
+// The closing half kick of particle i, from the force just gathered.
+template <class Damp>
+[[gnu::always_inline]] inline void close_particle(ParticleStore& p, std::size_t i, double dt,
+                                                  Damp damp) {
+  const double half = 0.5 * dt;
+  p.velocity[i] += half * damp(p.force[i], p.velocity_pred[i]) * p.inv_mass[i];
+  p.angular_velocity[i] += half * damp(p.torque[i], p.angular_velocity_pred[i]) * p.inv_inertia[i];
+}
+
+}  // namespace
+
+void Engine::step() { run_steps(1); }
+
 void Engine::advance(double seconds) {
-  const auto steps = static_cast<std::int64_t>(std::llround(seconds / impl_->s.dt));
-  for (std::int64_t k = 0; k < steps; ++k) step();
+  run_steps(static_cast<std::int64_t>(std::llround(seconds / impl_->s.dt)));
+}
+
+void Engine::run_steps(std::int64_t steps) {
+  // Without local damping (all of a discharge) the damping term is compiled out.
+  const double alpha = impl_->s.run.local_damping;
+  if (alpha == 0.0) {
+    run_steps_as(steps, [](const Vec3& f, const Vec3&) { return f; });
+  } else {
+    run_steps_as(steps, [alpha](const Vec3& f, const Vec3& v) { return damped(f, v, alpha); });
+  }
+}
+
+// Velocity Verlet: per step the opening half kick and drift, the clock and the walls, a list
+// rebuild when due, then the forces with each particle's closing half kick in the same pass.
+// Inside a run of steps the next step's opening kick and drift join that pass too (the same
+// arithmetic on the same values, so the same bits), which saves a pass over the particles and
+// a join per step; a step that checks the guards, and the last, close alone, so the guards and
+// the caller see whole steps.
+template <class Damp>
+void Engine::run_steps_as(std::int64_t steps, Damp damp) {
+  if (steps <= 0) return;
+  EngineState& s = impl_->s;
+  ParticleStore& p = s.particles;
+  const double dt = s.dt;
+  bool rebuild = remove_due_walls(s);
+  double moved = parallel_max(
+      s.threads, p.size(), [&](std::size_t i) { return open_particle(p, s.lists, i, dt, damp); });
+  for (std::int64_t k = 0; k < steps; ++k) {
+    s.particle_steps += static_cast<double>(p.size());
+    ++s.step;
+    s.time = static_cast<double>(s.step) * dt;
+    if (advance_walls(s)) rebuild = true;
+    // A non-finite position would size the cell grid from NaN: fail with the guard's message
+    // (which names the time step) before the lists are built.
+    if (!std::isfinite(moved)) check_guards();
+    if (rebuild || moved > 0.25 * s.skin * s.skin) impl_->rebuild();
+    const bool guard = s.step % s.run.guard_every_steps == 0;
+    const bool fuse = k + 1 < steps && !guard;
+    if (fuse) {
+      std::atomic<double> largest{0.0};
+      auto close_open = [&](std::size_t i) {
+        close_particle(p, i, dt, damp);
+        return open_particle(p, s.lists, i, dt, damp);
+      };
+      MaxAfter<decltype(close_open)> after{close_open, &largest};
+      impl_->compute_forces(after);
+      moved = largest.load(std::memory_order_relaxed);
+    } else {
+      impl_->compute_forces([&](std::size_t i) { close_particle(p, i, dt, damp); });
+      if (guard) check_guards();
+    }
+    if (k + 1 == steps) break;
+    // The next step's start, in the order an unfused step has it: walls due, then the drift.
+    rebuild = remove_due_walls(s);
+    if (!fuse) {
+      moved = parallel_max(s.threads, p.size(),
+                           [&](std::size_t i) { return open_particle(p, s.lists, i, dt, damp); });
+    }
+  }
 }
 
 void Engine::set_threads(int threads) {

@@ -162,5 +162,43 @@ TEST(Determinism, VectorPairKernelsMatchOneAtATime) {
   }
 }
 
+// Reference: Engine::run_steps shares a pass between a step's closing half kick and the next
+// step's opening kick and drift, doing the same operations on the same values, so N steps run
+// at once must equal N calls of step() bit for bit: with and without local damping, across
+// guard checks (every 37 steps here, which close alone), a floor removed mid-run, a side wall
+// moving, list rebuilds, and on 1 and 2 threads.
+TEST(Determinism, RunOfStepsEqualsSingleSteps) {
+  Material m = linear_material("grain", 1e5, 0.3, 0.5);
+  SystemSpec spec = box_of_spheres(10, 0.01, 0.021, 0.2, m, 3);  // 1,000 spheres
+  spec.run.gravity = Vec3(0, 0, -9.81);
+  spec.run.guard_every_steps = 37;
+  // Below the floor (wall 4, z = -half), a second floor that takes over when it goes.
+  const double half = 0.5 * 10 * 0.021;
+  spec.walls[4].remove_at_s = 0.02;
+  spec.walls.push_back(testing::plane(Vec3(0, 0, -half - 0.05), Vec3::UnitZ(), m.name));
+  for (std::size_t w = 0; w < spec.walls.size(); ++w)
+    spec.walls[w].name = "wall" + std::to_string(w);
+  for (double damping : {0.0, 0.7}) {
+    for (int threads : {1, 2}) {
+      SystemSpec s = spec;
+      s.run.local_damping = damping;
+      s.run.threads = threads;
+      Engine single(s), batched(s);
+      const WallId side_a = single.wall(s.walls[0].name), side_b = batched.wall(s.walls[0].name);
+      single.set_wall_velocity(side_a, Vec3(0.05, 0, 0));
+      batched.set_wall_velocity(side_b, Vec3(0.05, 0, 0));
+      for (int chunk : {1, 7, 250, 1, 900}) {
+        for (int k = 0; k < chunk; ++k) single.step();
+        batched.run_steps(chunk);
+        ASSERT_EQ(single.step_index(), batched.step_index());
+      }
+      EXPECT_GT(batched.neighbor_rebuilds(), 2u);
+      const io::Frame a = single.frame(), b = batched.frame();
+      ASSERT_EQ(a.size(), b.size());
+      EXPECT_EQ(particles_differing(a, b), 0u) << "damping " << damping << ", threads " << threads;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace silosense::dem

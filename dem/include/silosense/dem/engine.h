@@ -60,8 +60,12 @@ class Engine {
   // One velocity-Verlet step; throws io::RuntimeFailure when a guard trips (checked every
   // run.guard_every_steps steps).
   void step();
-  // Steps until time_s() has grown by `seconds` (rounded to whole steps).
+  // Steps until time_s() has grown by `seconds` (rounded to whole steps): run_steps.
   void advance(double seconds);
+  // `steps` steps, the same bits as as many step() calls, with one pass over the particles and
+  // one join fewer per step: inside the run a step's closing half kick and the next one's
+  // opening kick and drift share a pass. The state is that of whole steps when it returns.
+  void run_steps(std::int64_t steps);
 
   double time_s() const;
   std::int64_t step_index() const;
@@ -143,6 +147,8 @@ class Engine {
  private:
   // Throws io::RuntimeFailure when any guard fails (non-finite state, overlap, escape, energy).
   void check_guards() const;
+  template <class Damp>
+  void run_steps_as(std::int64_t steps, Damp damp);
   double max_unbalanced_force() const;
 
   struct Impl;
