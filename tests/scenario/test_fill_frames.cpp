@@ -152,7 +152,11 @@ TEST(FillFrames, CentricSpoutGrowsAConeOnTheAxis) {
   // springs, docs/validation.md). Tolerance 12.5 deg: the last fill frame is a heap still being
   // fed (grains land on its top and have not run down), poured into a silo 16 diameters wide
   // with springs 4.5 times softer; measured 30.7 deg (centric) and 35.2 deg (eccentric), steeper
-  // than the free heap's angle.
+  // than the free heap's angle. Frame by frame (surface::measure_heap_angle, 2026-12-18) the
+  // flank stands at 20-25 deg while the heap spreads to the wall (centric frames 2-5, eccentric
+  // 2-6, fitted about the heap's axis) and steepens once the wall, 8 d from the axis, confines
+  // it: 29-35 deg centric (28.7 deg for the settled bed, fitted about the silo's axis), 39-44
+  // deg eccentric about the heap's axis. Why the confined surface stands steeper is open.
   EXPECT_NEAR(angle, 23.5, 12.5);
 }
 
