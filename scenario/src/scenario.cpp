@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -234,8 +235,14 @@ ScenarioRunSummary run_scenario(const Scenario& s, io::SnapshotWriter& writer, i
   writer.write_frame(e.frame());
   ++out.frames;
   auto last_report = start;
-  for (std::int64_t k = 1; k <= total; ++k) {
-    e.step();
+  // Steps run in stretches up to the next sample, frame or progress check (Engine::run_steps:
+  // the same bits as one at a time, with a pass fewer per step).
+  for (std::int64_t k = 0; k < total;) {
+    std::int64_t next = std::min(total, (k / sample_every + 1) * sample_every);
+    if (frame_every > 0) next = std::min(next, (k / frame_every + 1) * frame_every);
+    if (progress) next = std::min(next, (k / 1024 + 1) * 1024);
+    e.run_steps(next - k);
+    k = next;
     if (k % sample_every == 0) writer.append_history(e.history_sample());
     if ((frame_every > 0 && k % frame_every == 0) || k == total) {
       writer.write_frame(e.frame());
