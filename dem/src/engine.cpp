@@ -467,9 +467,12 @@ void Engine::run_steps_as(std::int64_t steps, Damp damp) {
   EngineState& s = impl_->s;
   ParticleStore& p = s.particles;
   const double dt = s.dt;
+  auto open_all = [&] {
+    return parallel_max(s.threads, p.size(),
+                        [&](std::size_t i) { return open_particle(p, s.lists, i, dt, damp); });
+  };
   bool rebuild = remove_due_walls(s);
-  double moved = parallel_max(
-      s.threads, p.size(), [&](std::size_t i) { return open_particle(p, s.lists, i, dt, damp); });
+  double moved = open_all();
   for (std::int64_t k = 0; k < steps; ++k) {
     s.particle_steps += static_cast<double>(p.size());
     ++s.step;
@@ -497,10 +500,7 @@ void Engine::run_steps_as(std::int64_t steps, Damp damp) {
     if (k + 1 == steps) break;
     // The next step's start, in the order an unfused step has it: walls due, then the drift.
     rebuild = remove_due_walls(s);
-    if (!fuse) {
-      moved = parallel_max(s.threads, p.size(),
-                           [&](std::size_t i) { return open_particle(p, s.lists, i, dt, damp); });
-    }
+    if (!fuse) moved = open_all();
   }
 }
 
